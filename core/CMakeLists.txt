@@ -1,0 +1,4 @@
+add_library(maglev_core STATIC src/rng.cpp src/digest.cpp src/signals.cpp)
+target_include_directories(maglev_core PUBLIC include)
+target_link_libraries(maglev_core PUBLIC Eigen3::Eigen)
+maglev_warnings(maglev_core)
