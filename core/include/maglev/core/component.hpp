@@ -74,17 +74,17 @@ class InputFrame {
 
 class OutputFrame {
  public:
-  OutputFrame(std::span<Signal> values, std::span<bool> written)
+  OutputFrame(std::span<Signal> values, std::span<std::uint8_t> written)
       : values_(values), written_(written) {}
   template <class T>
   void set(OutputPort<T> port, const T& value) {
     values_[port.index] = value;
-    written_[port.index] = true;
+    written_[port.index] = 1;
   }
 
  private:
   std::span<Signal> values_;
-  std::span<bool> written_;
+  std::span<std::uint8_t> written_;
 };
 
 class Component {

@@ -50,6 +50,9 @@ class BogiePlant final : public Component {
   BogieState state_;
   OutputPort<BogieTruth> truth_out_;
   InputPort<CoilCurrents> currents_in_{0};  // declared only when the coils are enabled
+  // Coil forces held over the last advance (output() cannot read the current input, so it
+  // reports these); zero before the first advance.
+  PoleArray applied_coil_force_n_{};
 };
 
 }  // namespace maglev::plant

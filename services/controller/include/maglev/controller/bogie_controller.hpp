@@ -45,13 +45,15 @@ class BogieControlLaw {
   CoilVoltages update(const GapReadings& gaps, double period_s);
   // Decoupled coordinates from four gaps, Eq. (12).
   std::array<double, 3> decouple(const PoleArray& gaps) const;
+  // Pole forces from generalised forces [F_z, τ_α, τ_β]: f = N2ᵀ·G, so that N·f = G.
+  PoleArray pole_forces(const std::array<double, 3>& generalized) const;
   const BogieControllerParameters& parameters() const { return params_; }
 
  private:
   struct PidState {
     double integral = 0.0;
     double filtered_derivative = 0.0;
-    double previous_error = 0.0;
+    double previous_measurement = 0.0;  // derivative acts on the measurement (no kick)
     bool primed = false;
   };
   BogieControllerParameters params_;
@@ -59,7 +61,7 @@ class BogieControlLaw {
   std::array<double, 3> setpoint_{};
   bool setpoint_known_ = false;
   PoleArray last_valid_gap_m_{};
-  bool has_valid_ = false;
+  std::array<bool, kPoles> has_valid_{};  // per pole: a valid reading has been seen
 };
 
 class BogieController final : public Component {
