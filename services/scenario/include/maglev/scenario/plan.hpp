@@ -1,0 +1,68 @@
+#pragma once
+// The derived plan of a scenario: who runs, at which period, with which ports, and in which
+// order participants must compute their outputs within a step. Every process and the fused
+// runner derive it with this same code, so they agree on the wiring.
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "maglev/core/component.hpp"
+
+namespace maglev::scenario {
+
+struct ParticipantPlan {
+  std::string name;
+  std::uint32_t period_steps = 1;
+  std::string kind;        // the component field: bogie_plant, gap_sensors, ...
+  std::string executable;  // maglev-plant | maglev-sensors | maglev-amplifier | maglev-controller
+  std::vector<maglev::PortDecl> inputs;
+  std::vector<maglev::PortDecl> outputs;
+};
+
+struct ScenarioPlan {
+  std::string file;  // the scenario file, for error messages
+  std::int64_t base_step_ns = 0;
+  std::int64_t total_steps = 0;
+  std::vector<ParticipantPlan> participants;  // scenario order
+  // A topological order of participant indices by direct-feedthrough edges (ties in scenario
+  // order): computing outputs in this order within a step sees every same-step input.
+  std::vector<std::size_t> feedthrough_order;
+  std::map<std::string, std::string> producer_of_topic;
+  std::map<std::string, std::vector<std::string>> consumers_of_topic;
+
+  // Throws ScenarioError "unknown participant 'x' (scenario has: a, b, c)".
+  const ParticipantPlan& participant(std::string_view name) const;
+  // Index in `participants`, or participants.size() when there is none.
+  std::size_t index_of(std::string_view name) const;
+};
+
+// Direct-feedthrough graph: an edge p -> c when c reads, with Feedthrough::kDirect, a topic p
+// publishes. Returns the participant indices of one cycle in edge order (the first repeated
+// only implicitly), or an empty vector when the graph is acyclic.
+std::vector<std::size_t> find_feedthrough_cycle(const std::vector<ParticipantPlan>& participants);
+
+// A topological order of the direct-feedthrough graph, ties broken by scenario order.
+// Throws std::invalid_argument when the graph has a cycle.
+std::vector<std::size_t> topological_feedthrough_order(
+    const std::vector<ParticipantPlan>& participants);
+
+// ---------------------------------------------------------------- time helpers
+
+// Tolerance for "a whole number of ns": |x − round(x)| <= kWholeTolerance · max(1, |round(x)|).
+inline constexpr double kWholeTolerance = 1e-6;
+
+// Seconds to integer nanoseconds, rounded to nearest (disturbance edges, timeouts).
+// Throws std::invalid_argument for a non-finite value or one beyond ±1e9 s.
+std::int64_t to_ns(double seconds);
+
+// A time as a whole number of base steps: seconds must be a whole number of ns (within the
+// tolerance above, which absorbs the binary rounding of decimal seconds) and that a multiple
+// of base_step_ns. Throws std::invalid_argument otherwise, or when base_step_ns <= 0 or seconds
+// is negative or not finite.
+std::int64_t to_steps(double seconds, std::int64_t base_step_ns);
+
+}  // namespace maglev::scenario

@@ -1,0 +1,43 @@
+#pragma once
+// Loading a scenario: Protobuf text format (idl/scenario.proto) -> parsed message, validated
+// field by field, and its derived plan. Every problem becomes a Diagnostic with file, line,
+// column and field; they are thrown together as one ScenarioError.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "maglev/scenario/diagnostics.hpp"
+#include "maglev/scenario/plan.hpp"
+#include "maglev/scenario/source_map.hpp"
+#include "scenario.pb.h"
+
+namespace maglev::scenario {
+
+struct LoadedScenario {
+  Scenario scenario;           // the parsed message (maglev::scenario::Scenario)
+  std::filesystem::path path;  // as given to load_scenario (the label for parse_scenario)
+  std::string file_label;      // how diagnostics name the file
+  std::string text;            // the raw file text (recordings store it)
+  SourceMap locations;         // where every written field is, for later diagnostics
+  ScenarioPlan plan;
+};
+
+// Reads, parses, validates and plans. Throws ScenarioError (a missing or unreadable file
+// names the file).
+LoadedScenario load_scenario(const std::filesystem::path& path);
+// The same from text; `file_label` names the source in diagnostics.
+LoadedScenario parse_scenario(std::string_view text, std::string file_label);
+
+// The lockstep settings with the schema defaults filled in.
+struct LockstepSettings {
+  std::uint32_t window_steps = 16;
+  double ready_timeout_s = 30.0;
+  double stall_timeout_s = 10.0;
+  std::int64_t ready_timeout_ns() const;
+  std::int64_t stall_timeout_ns() const;
+};
+LockstepSettings effective_lockstep(const Scenario& scenario);
+
+}  // namespace maglev::scenario

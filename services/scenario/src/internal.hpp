@@ -1,0 +1,82 @@
+#pragma once
+// Shared by the scenario library's sources; not installed.
+
+#include <google/protobuf/message.h>
+#include <google/protobuf/text_format.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "maglev/core/component.hpp"
+#include "maglev/scenario/diagnostics.hpp"
+#include "maglev/scenario/plan.hpp"
+#include "maglev/scenario/source_map.hpp"
+#include "scenario.pb.h"
+
+namespace maglev::scenario::detail {
+
+// Largest time the scenario accepts anywhere: keeps every ns value far inside int64.
+inline constexpr double kMaxTimeS = 1e9;
+
+// Collects diagnostics for one scenario: turns a field path into a position and a readable
+// field name.
+class DiagnosticSink {
+ public:
+  DiagnosticSink(std::string file, const Scenario& scenario, const SourceMap& locations)
+      : file_(std::move(file)), scenario_(scenario), locations_(locations) {}
+
+  void error(std::string_view key, std::string message);
+  bool has_errors() const { return !diagnostics_.empty(); }
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+  void throw_if_errors() const;
+  SourceLocation location(std::string_view key) const { return locations_.find(key); }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  const Scenario& scenario_;
+  const SourceMap& locations_;
+  std::vector<Diagnostic> diagnostics_;
+};
+
+// `participant[1].bogie_plant.parameters.mass_kg` -> `participant[1] "plant"
+// bogie_plant.parameters.mass_kg` (the name when the participant has one).
+std::string display_field(const Scenario& scenario, std::string_view key);
+
+// Shortest round-trip decimal form ("-64.4", "0.0001", "nan", "inf").
+std::string format_number(double value);
+
+// `prefix.name`, or `name` for the top level.
+std::string join_path(std::string_view prefix, std::string_view name);
+std::string participant_key(std::size_t index);
+
+// The nearest integer to `value` when `value` is within kWholeTolerance of it.
+std::optional<std::int64_t> nearest_whole(double value);
+
+SourceMap build_source_map(const google::protobuf::Message& message,
+                           const google::protobuf::TextFormat::ParseInfoTree& tree);
+
+// Field checks of the whole scenario; reports into `sink`.
+void validate(const Scenario& scenario, DiagnosticSink& sink);
+
+// "" when the participant has no component.
+std::string_view component_kind(const Participant& participant);
+std::string_view executable_for_kind(std::string_view kind);
+// The component kind that publishes `topic` (from each kind's declared outputs); "" if none.
+std::string producer_kind_hint(std::string_view topic);
+
+// Instantiates participant `index`; a model rejecting its configuration becomes a
+// ScenarioError at the participant's location.
+std::unique_ptr<Component> make_component_at(const Scenario& scenario, const SourceMap& locations,
+                                             const std::string& file, std::size_t index);
+
+// Throws ScenarioError with the wiring problems.
+ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,
+                        const std::string& file);
+
+}  // namespace maglev::scenario::detail

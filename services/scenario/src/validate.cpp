@@ -1,0 +1,422 @@
+// Field checks of a parsed scenario. Every check reports into the sink and carries on, so one
+// load lists every problem of the file.
+
+#include <cmath>
+#include <map>
+
+#include "internal.hpp"
+
+namespace maglev::scenario::detail {
+namespace {
+
+constexpr std::uint32_t kMaxDomainId = 232;  // DDS: domain ids above 232 have no valid ports
+constexpr std::uint32_t kMaxWindowSteps = 128;
+constexpr std::uint32_t kMaxSubsteps = 1'000'000;
+constexpr std::uint32_t kMaxBlocksPerWavelength = 1000;
+constexpr std::uint32_t kMaxQuantizationBits = 32;
+
+constexpr std::string_view kMissing = "required field is missing";
+
+std::string got(double value) {
+  return ", got " + format_number(value);
+}
+
+class Checker {
+ public:
+  explicit Checker(DiagnosticSink& sink) : sink_(sink) {}
+
+  void error(std::string_view key, std::string message) { sink_.error(key, std::move(message)); }
+
+  // Each returns whether the value passed, so dependent checks can be skipped.
+  bool positive(std::string_view prefix, std::string_view name, double value) {
+    if (!std::isfinite(value)) {
+      return fail(prefix, name, "expected a finite value > 0" + got(value));
+    }
+    if (value <= 0.0) return fail(prefix, name, "expected a value > 0" + got(value));
+    return true;
+  }
+  bool non_negative(std::string_view prefix, std::string_view name, double value) {
+    if (!std::isfinite(value)) {
+      return fail(prefix, name, "expected a finite value >= 0" + got(value));
+    }
+    if (value < 0.0) return fail(prefix, name, "expected a value >= 0" + got(value));
+    return true;
+  }
+  bool finite(std::string_view prefix, std::string_view name, double value) {
+    if (!std::isfinite(value)) return fail(prefix, name, "expected a finite value" + got(value));
+    return true;
+  }
+  bool in_range(std::string_view prefix, std::string_view name, double value, double low,
+                double high) {
+    if (!(value >= low && value <= high)) {
+      return fail(prefix, name,
+                  "expected a value in [" + format_number(low) + ", " + format_number(high) + "]" +
+                      got(value));
+    }
+    return true;
+  }
+  bool int_in_range(std::string_view prefix, std::string_view name, std::uint64_t value,
+                    std::uint64_t low, std::uint64_t high) {
+    if (value < low || value > high) {
+      return fail(prefix, name,
+                  "expected a value in [" + std::to_string(low) + ", " + std::to_string(high) +
+                      "], got " + std::to_string(value));
+    }
+    return true;
+  }
+  bool pole(std::string_view prefix, std::string_view name, std::uint32_t value) {
+    if (value < 1 || value > kPoles) {
+      return fail(prefix, name, "expected a pole in 1..4, got " + std::to_string(value));
+    }
+    return true;
+  }
+  // A time in seconds >= 0 that converts to ns without overflow.
+  bool time(std::string_view prefix, std::string_view name, double value) {
+    if (!non_negative(prefix, name, value)) return false;
+    if (value > kMaxTimeS) {
+      return fail(prefix, name,
+                  "expected a time <= " + format_number(kMaxTimeS) + " s" + got(value));
+    }
+    return true;
+  }
+  bool required(bool present, std::string_view prefix, std::string_view name) {
+    return present || fail(prefix, name, std::string(kMissing));
+  }
+
+ private:
+  bool fail(std::string_view prefix, std::string_view name, std::string message) {
+    sink_.error(join_path(prefix, name), std::move(message));
+    return false;
+  }
+  DiagnosticSink& sink_;
+};
+
+// ---------------------------------------------------------------- bogie plant
+
+void check_disturbance(Checker& check, const Disturbance& disturbance, const std::string& key) {
+  switch (disturbance.target_case()) {
+    case Disturbance::TARGET_NOT_SET:
+      check.error(key, "disturbance has no target: expected dof or pole");
+      break;
+    case Disturbance::kPole:
+      check.pole(key, "pole", disturbance.pole());
+      break;
+    case Disturbance::kDof:
+      break;
+  }
+
+  // Every shape has start_s and amplitude; pulse and ramp a duration > 0; sine a frequency.
+  const auto start_and_amplitude = [&](const auto& wave, const std::string& wave_key) {
+    if (check.required(wave.has_start_s(), wave_key, "start_s")) {
+      check.time(wave_key, "start_s", wave.start_s());
+    }
+    if (check.required(wave.has_amplitude(), wave_key, "amplitude")) {
+      check.finite(wave_key, "amplitude", wave.amplitude());
+    }
+  };
+  const auto positive_duration = [&](const auto& wave, const std::string& wave_key) {
+    if (check.required(wave.has_duration_s(), wave_key, "duration_s") &&
+        check.positive(wave_key, "duration_s", wave.duration_s())) {
+      check.time(wave_key, "duration_s", wave.duration_s());
+    }
+  };
+
+  switch (disturbance.shape_case()) {
+    case Disturbance::SHAPE_NOT_SET:
+      check.error(key, "disturbance has no shape: expected one of step, pulse, ramp, sine");
+      break;
+    case Disturbance::kStep:
+      start_and_amplitude(disturbance.step(), join_path(key, "step"));
+      break;
+    case Disturbance::kPulse: {
+      const std::string wave_key = join_path(key, "pulse");
+      start_and_amplitude(disturbance.pulse(), wave_key);
+      positive_duration(disturbance.pulse(), wave_key);
+      break;
+    }
+    case Disturbance::kRamp: {
+      const std::string wave_key = join_path(key, "ramp");
+      start_and_amplitude(disturbance.ramp(), wave_key);
+      positive_duration(disturbance.ramp(), wave_key);
+      break;
+    }
+    case Disturbance::kSine: {
+      const std::string wave_key = join_path(key, "sine");
+      const SineWave& sine = disturbance.sine();
+      start_and_amplitude(sine, wave_key);
+      check.time(wave_key, "duration_s", sine.duration_s());  // 0: until the end of the run
+      if (check.required(sine.has_frequency_hz(), wave_key, "frequency_hz")) {
+        check.positive(wave_key, "frequency_hz", sine.frequency_hz());
+      }
+      check.finite(wave_key, "phase_rad", sine.phase_rad());
+      break;
+    }
+  }
+}
+
+void check_bogie_plant(Checker& check, const BogiePlant& plant, const std::string& key) {
+  const std::string params_key = join_path(key, "parameters");
+  const BogieParameters& params = plant.parameters();
+  check.positive(params_key, "mass_kg", params.mass_kg());
+  check.positive(params_key, "inertia_alpha_kg_m2", params.inertia_alpha_kg_m2());
+  check.positive(params_key, "inertia_beta_kg_m2", params.inertia_beta_kg_m2());
+  check.non_negative(params_key, "damping_z_n_s_m", params.damping_z_n_s_m());
+  check.non_negative(params_key, "damping_alpha_n_m_s", params.damping_alpha_n_m_s());
+  check.non_negative(params_key, "damping_beta_n_m_s", params.damping_beta_n_m_s());
+  check.positive(params_key, "lever_a_m", params.lever_a_m());
+  check.positive(params_key, "lever_b_m", params.lever_b_m());
+  check.positive(params_key, "gravity_m_s2", params.gravity_m_s2());
+
+  const std::string pole_key = join_path(params_key, "pole");
+  const HalbachPole& pole = params.pole();
+  check.positive(pole_key, "magnet_thickness_m", pole.magnet_thickness_m());
+  check.positive(pole_key, "magnet_length_m", pole.magnet_length_m());
+  check.positive(pole_key, "block_width_m", pole.block_width_m());
+  check.int_in_range(pole_key, "blocks_per_wavelength", pole.blocks_per_wavelength(), 1,
+                     kMaxBlocksPerWavelength);
+  check.positive(pole_key, "remanence_t", pole.remanence_t());
+  check.positive(pole_key, "k1", pole.k1());
+  check.positive(pole_key, "k2", pole.k2());
+  check.positive(pole_key, "force_calibration", pole.force_calibration());
+
+  if (plant.coils().enabled()) {
+    check.positive(join_path(key, "coils"), "force_per_amp_n_per_a",
+                   plant.coils().force_per_amp_n_per_a());
+  }
+  check.int_in_range(key, "substeps", plant.substeps(), 1, kMaxSubsteps);
+  check.positive(key, "paper_reference_gap_m", plant.paper_reference_gap_m());
+
+  const std::string initial_key = join_path(key, "initial");
+  const BogieInitialOffset& initial = plant.initial();
+  check.finite(initial_key, "z_m", initial.z_m());
+  check.finite(initial_key, "alpha_rad", initial.alpha_rad());
+  check.finite(initial_key, "beta_rad", initial.beta_rad());
+  check.finite(initial_key, "z_rate_m_s", initial.z_rate_m_s());
+  check.finite(initial_key, "alpha_rate_rad_s", initial.alpha_rate_rad_s());
+  check.finite(initial_key, "beta_rate_rad_s", initial.beta_rate_rad_s());
+
+  for (int i = 0; i < plant.disturbance_size(); ++i) {
+    check_disturbance(check, plant.disturbance(i),
+                      join_path(key, "disturbance[" + std::to_string(i) + "]"));
+  }
+}
+
+// ---------------------------------------------------------------- gap sensors
+
+// `sensor` is the effective configuration; with `written` (a per-pole override) only the
+// fields it sets are checked, since the rest come from `all`, which is checked on its own.
+void check_gap_sensor(Checker& check, const GapSensor& sensor, const GapSensor* written,
+                      const std::string& key) {
+  const bool every_field = written == nullptr;
+  if (every_field || written->has_noise_std_m()) {
+    check.non_negative(key, "noise_std_m", sensor.noise_std_m());
+  }
+  if (every_field || written->has_bias_m()) check.finite(key, "bias_m", sensor.bias_m());
+  if (every_field || written->has_drift_std_m_per_sqrt_s()) {
+    check.non_negative(key, "drift_std_m_per_sqrt_s", sensor.drift_std_m_per_sqrt_s());
+  }
+  if (every_field || written->has_quantization_bits()) {
+    check.int_in_range(key, "quantization_bits", sensor.quantization_bits(), 0,
+                       kMaxQuantizationBits);
+  }
+  const bool range_written =
+      every_field || written->has_range_min_m() || written->has_range_max_m();
+  if (range_written) {
+    const bool min_ok = check.finite(key, "range_min_m", sensor.range_min_m());
+    const bool max_ok = check.finite(key, "range_max_m", sensor.range_max_m());
+    if (min_ok && max_ok && !(sensor.range_max_m() > sensor.range_min_m())) {
+      check.error(join_path(key, "range_max_m"),
+                  "expected range_max_m > range_min_m, got range_max_m " +
+                      format_number(sensor.range_max_m()) + " <= range_min_m " +
+                      format_number(sensor.range_min_m()));
+    }
+  }
+  if (every_field || written->has_dropout_probability()) {
+    check.in_range(key, "dropout_probability", sensor.dropout_probability(), 0.0, 1.0);
+  }
+}
+
+void check_gap_sensors(Checker& check, const GapSensors& sensors, const std::string& key,
+                       const DiagnosticSink& sink) {
+  check_gap_sensor(check, sensors.all(), nullptr, join_path(key, "all"));
+  std::map<std::uint32_t, std::string> first_override;  // pole -> its key
+  for (int i = 0; i < sensors.pole_size(); ++i) {
+    const PoleGapSensor& override_entry = sensors.pole(i);
+    const std::string entry_key = join_path(key, "pole[" + std::to_string(i) + "]");
+    if (check.required(override_entry.has_pole(), entry_key, "pole") &&
+        check.pole(entry_key, "pole", override_entry.pole())) {
+      const auto [previous, inserted] =
+          first_override.emplace(override_entry.pole(), join_path(entry_key, "pole"));
+      if (!inserted) {
+        check.error(join_path(entry_key, "pole"),
+                    "pole " + std::to_string(override_entry.pole()) +
+                        " is overridden twice (first at line " +
+                        std::to_string(sink.location(previous->second).line) + ")");
+      }
+    }
+    GapSensor merged = sensors.all();
+    merged.MergeFrom(override_entry.sensor());
+    check_gap_sensor(check, merged, &override_entry.sensor(), join_path(entry_key, "sensor"));
+  }
+}
+
+// ---------------------------------------------------------------- amplifier, controller
+
+void check_coil_amplifier(Checker& check, const CoilAmplifier& amplifier, const std::string& key) {
+  const std::string coil_key = join_path(key, "coil");
+  const Coil& coil = amplifier.coil();
+  check.positive(coil_key, "resistance_ohm", coil.resistance_ohm());
+  check.positive(coil_key, "inductance_h", coil.inductance_h());
+  check.positive(coil_key, "supply_v", coil.supply_v());
+  check.positive(coil_key, "current_limit_a", coil.current_limit_a());
+}
+
+void check_pid(Checker& check, const Pid& pid, const std::string& key) {
+  check.finite(key, "kp", pid.kp());
+  check.finite(key, "ki", pid.ki());
+  check.finite(key, "kd", pid.kd());
+  check.non_negative(key, "derivative_filter_s", pid.derivative_filter_s());
+}
+
+void check_bogie_controller(Checker& check, const BogieController& controller,
+                            const std::string& key) {
+  check.positive(key, "lever_a_m", controller.lever_a_m());
+  check.positive(key, "lever_b_m", controller.lever_b_m());
+  check_pid(check, controller.z(), join_path(key, "z"));
+  check_pid(check, controller.alpha(), join_path(key, "alpha"));
+  check_pid(check, controller.beta(), join_path(key, "beta"));
+  if (controller.has_setpoint_z_m()) check.finite(key, "setpoint_z_m", controller.setpoint_z_m());
+  check.finite(key, "setpoint_alpha_rad", controller.setpoint_alpha_rad());
+  check.finite(key, "setpoint_beta_rad", controller.setpoint_beta_rad());
+  check.positive(key, "force_per_amp_n_per_a", controller.force_per_amp_n_per_a());
+  check.positive(key, "coil_resistance_ohm", controller.coil_resistance_ohm());
+  check.positive(key, "voltage_limit_v", controller.voltage_limit_v());
+}
+
+// ---------------------------------------------------------------- participants
+
+bool valid_participant_name(const std::string& name) {
+  if (name.empty()) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+void check_participants(Checker& check, const Scenario& scenario, std::int64_t total_steps,
+                        const DiagnosticSink& sink) {
+  if (scenario.participant_size() == 0) {
+    check.error("participant", "the scenario has no participant: expected at least one");
+    return;
+  }
+  std::map<std::string, std::string> first_key_of_name;
+  for (int i = 0; i < scenario.participant_size(); ++i) {
+    const Participant& participant = scenario.participant(i);
+    const std::string key = participant_key(static_cast<std::size_t>(i));
+
+    if (!participant.has_name() || participant.name().empty()) {
+      check.error(join_path(key, "name"), participant.has_name()
+                                              ? "expected a non-empty participant name"
+                                              : std::string(kMissing));
+    } else if (!valid_participant_name(participant.name())) {
+      check.error(join_path(key, "name"), "participant name '" + participant.name() +
+                                              "' may contain only letters, digits, '_' and '-'");
+    } else {
+      const auto [previous, inserted] =
+          first_key_of_name.emplace(participant.name(), join_path(key, "name"));
+      if (!inserted) {
+        check.error(join_path(key, "name"),
+                    "duplicate participant name '" + participant.name() +
+                        "' (first defined at line " +
+                        std::to_string(sink.location(previous->second).line) + ")");
+      }
+    }
+
+    if (participant.period_steps() < 1) {
+      check.error(join_path(key, "period_steps"),
+                  "expected a value >= 1, got " + std::to_string(participant.period_steps()));
+    } else if (total_steps > 0 && participant.period_steps() > total_steps) {
+      check.error(join_path(key, "period_steps"),
+                  "period of " + std::to_string(participant.period_steps()) +
+                      " steps is longer than the run (" + std::to_string(total_steps) + " steps)");
+    }
+
+    switch (participant.component_case()) {
+      case Participant::COMPONENT_NOT_SET:
+        check.error(key, "participant '" + participant.name() +
+                             "' has no component: expected one of bogie_plant, gap_sensors, "
+                             "coil_amplifier, bogie_controller");
+        break;
+      case Participant::kBogiePlant:
+        check_bogie_plant(check, participant.bogie_plant(), join_path(key, "bogie_plant"));
+        break;
+      case Participant::kGapSensors:
+        check_gap_sensors(check, participant.gap_sensors(), join_path(key, "gap_sensors"), sink);
+        break;
+      case Participant::kCoilAmplifier:
+        check_coil_amplifier(check, participant.coil_amplifier(), join_path(key, "coil_amplifier"));
+        break;
+      case Participant::kBogieController:
+        check_bogie_controller(check, participant.bogie_controller(),
+                               join_path(key, "bogie_controller"));
+        break;
+    }
+  }
+}
+
+}  // namespace
+
+void validate(const Scenario& scenario, DiagnosticSink& sink) {
+  Checker check(sink);
+
+  if (!scenario.has_name()) {
+    check.error("name", std::string(kMissing));
+  } else if (scenario.name().empty()) {
+    check.error("name", "expected a non-empty scenario name");
+  }
+
+  // The base step must be a whole number of ns: every process keeps time as integer ns.
+  std::int64_t base_step_ns = 0;  // 0: unknown (invalid), later checks that need it skip
+  if (check.required(scenario.has_base_step_s(), "", "base_step_s") &&
+      check.positive("", "base_step_s", scenario.base_step_s()) &&
+      check.time("", "base_step_s", scenario.base_step_s())) {
+    base_step_ns = nearest_whole(scenario.base_step_s() * 1e9).value_or(0);
+    if (base_step_ns < 1) {
+      check.error("base_step_s", "expected a whole number of nanoseconds, got " +
+                                     format_number(scenario.base_step_s()) + " s");
+      base_step_ns = 0;
+    }
+  }
+
+  std::int64_t total_steps = 0;  // 0: unknown
+  if (check.required(scenario.has_duration_s(), "", "duration_s") &&
+      check.positive("", "duration_s", scenario.duration_s()) &&
+      check.time("", "duration_s", scenario.duration_s()) && base_step_ns > 0) {
+    // Whole ns first (absorbs the binary rounding of decimal seconds), then exact steps.
+    const std::int64_t duration_ns = nearest_whole(scenario.duration_s() * 1e9).value_or(0);
+    total_steps = duration_ns % base_step_ns == 0 ? duration_ns / base_step_ns : 0;
+    if (total_steps < 1) {
+      check.error("duration_s", "expected a whole number of base steps (" +
+                                    format_number(scenario.base_step_s()) + " s), got " +
+                                    format_number(scenario.duration_s()) + " s");
+      total_steps = 0;
+    }
+  }
+
+  check.int_in_range("", "domain_id", scenario.domain_id(), 0, kMaxDomainId);
+
+  const Lockstep& lockstep = scenario.lockstep();
+  check.int_in_range("lockstep", "window_steps", lockstep.window_steps(), 1, kMaxWindowSteps);
+  if (check.positive("lockstep", "ready_timeout_s", lockstep.ready_timeout_s())) {
+    check.time("lockstep", "ready_timeout_s", lockstep.ready_timeout_s());
+  }
+  if (check.positive("lockstep", "stall_timeout_s", lockstep.stall_timeout_s())) {
+    check.time("lockstep", "stall_timeout_s", lockstep.stall_timeout_s());
+  }
+
+  check_participants(check, scenario, total_steps, sink);
+}
+
+}  // namespace maglev::scenario::detail
