@@ -3,3 +3,31 @@ maglev_library(maglev_amplifier ${CMAKE_CURRENT_SOURCE_DIR}/amplifier DEPS magle
 maglev_library(maglev_controller ${CMAKE_CURRENT_SOURCE_DIR}/controller DEPS maglev_core Eigen3::Eigen)
 # Scenario loading, validation, plan and component factory (shared by every process).
 maglev_library(maglev_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario DEPS maglev_core maglev_scenario_proto maglev_plant_bogie maglev_sensors maglev_amplifier maglev_controller)
+
+# The DDS runtime: codecs (model <-> IDL), participant host, QoS, CLI, process helpers.
+set(MAGLEV_QOS_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/runtime/qos/maglev_qos.xml)
+configure_file(${MAGLEV_QOS_SOURCE} ${CMAKE_BINARY_DIR}/share/maglev/maglev_qos.xml COPYONLY)
+maglev_library(maglev_runtime ${CMAKE_CURRENT_SOURCE_DIR}/runtime
+  DEPS maglev_core maglev_idl spdlog::spdlog fastrtps fastcdr Threads::Threads)
+target_compile_definitions(maglev_runtime PRIVATE
+  MAGLEV_SOURCE_QOS_FILE="${MAGLEV_QOS_SOURCE}" MAGLEV_VERSION="${MAGLEV_GIT_DESCRIBE}")
+
+# What every participant process shares (main, run settings).
+maglev_library(maglev_participant ${CMAKE_CURRENT_SOURCE_DIR}/participant
+  DEPS maglev_runtime maglev_scenario)
+maglev_library(maglev_clock ${CMAKE_CURRENT_SOURCE_DIR}/clock DEPS maglev_runtime)
+maglev_library(maglev_launcher ${CMAKE_CURRENT_SOURCE_DIR}/launcher
+  DEPS maglev_runtime maglev_scenario fmt::fmt)
+
+# Executables (build/bin/).
+function(maglev_executable name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  maglev_warnings(${name})
+endfunction()
+maglev_executable(maglev-plant ${CMAKE_SOURCE_DIR}/plant/app/main.cpp maglev_participant)
+maglev_executable(maglev-sensors ${CMAKE_SOURCE_DIR}/sensors/app/main.cpp maglev_participant)
+maglev_executable(maglev-amplifier ${CMAKE_CURRENT_SOURCE_DIR}/amplifier/app/main.cpp maglev_participant)
+maglev_executable(maglev-controller ${CMAKE_CURRENT_SOURCE_DIR}/controller/app/main.cpp maglev_participant)
+maglev_executable(maglev-clock ${CMAKE_CURRENT_SOURCE_DIR}/clock/app/main.cpp maglev_clock maglev_participant)
+maglev_executable(maglev-run ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/main.cpp maglev_launcher maglev_participant)

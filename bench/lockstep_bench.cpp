@@ -1,0 +1,297 @@
+// maglev-bench-lockstep: the cost of a lockstep step against the cost of a DDS hop, measured
+// in one run on one machine (absolute times drift with load; the ratio is what to compare).
+//
+//   maglev-bench-lockstep [--pings N] [--duration S] [--windows 16,1] [--json FILE] [--smoke]
+//
+// 1. DDS ping-pong between two processes, same QoS profile and a sample type of the loop's
+//    size: one-way hop latency = half the round trip (median and p99).
+// 2. The bogie loop (plant, sensors, controller, amplifier + clock: 5 processes) at a 1 ms
+//    base step, every participant every step, for each lockstep window: steps/s.
+//    Causal hops per step: plant -> sensors -> controller -> amplifier -> plant = 4.
+// 3. The same scenario fused (one process, no DDS): steps/s.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <thread>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "maglev/launcher/child_process.hpp"
+#include "maglev/runtime/cli.hpp"
+#include "maglev/runtime/dds_context.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev_bogiePubSubTypes.h"
+
+namespace {
+
+using namespace maglev;
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using SteadyClock = std::chrono::steady_clock;
+
+constexpr std::uint32_t kBenchRunId = 0xbe0c;
+constexpr const char* kPingTopic = "bench/ping";
+constexpr const char* kPongTopic = "bench/pong";
+
+TypeSupport sample_type() {
+  return TypeSupport(std::make_unique<bogie::CoilCurrentPubSubType>().release());
+}
+
+// Echo side: every ping is written back on the pong topic from the listener.
+class Echo final : public DataReaderListener {
+ public:
+  explicit Echo(DataWriter* writer) : writer_(writer) {}
+  void on_data_available(DataReader* reader) override {
+    SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) writer_->write(&sample_);
+  }
+
+ private:
+  DataWriter* writer_;
+  bogie::CoilCurrent sample_;
+};
+
+// Ping side: each pong's listener callback takes the time and writes the next ping at once,
+// as the loop's participants do (no thread hop), so the round trip is listener to listener.
+class Pinger final : public DataReaderListener {
+ public:
+  Pinger(std::size_t warmup, std::size_t count) : warmup_(warmup), total_(warmup + count) {
+    rtts_us_.reserve(count);
+  }
+  void start(DataWriter* writer) {
+    writer_ = writer;
+    send(0);
+  }
+  void on_data_available(DataReader* reader) override {
+    SampleInfo info;
+    bogie::CoilCurrent sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || sample.stamp().step() != next_ - 1) continue;
+      const auto now = SteadyClock::now();
+      if (next_ - 1 >= warmup_)
+        rtts_us_.push_back(std::chrono::duration<double, std::micro>(now - sent_).count());
+      if (next_ < total_) {
+        send(next_);
+      } else {
+        const std::lock_guard lock(mutex_);
+        done_ = true;
+        cv_.notify_one();
+      }
+    }
+  }
+  bool wait_done(std::chrono::seconds timeout) {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return done_; });
+  }
+  const std::vector<double>& rtts_us() const { return rtts_us_; }
+  std::uint64_t answered() const { return next_; }
+
+ private:
+  void send(std::uint64_t sequence) {
+    sample_.stamp().step(sequence);
+    next_ = sequence + 1;
+    sent_ = SteadyClock::now();
+    writer_->write(&sample_);
+  }
+  std::size_t warmup_;
+  std::size_t total_;
+  DataWriter* writer_ = nullptr;
+  bogie::CoilCurrent sample_;
+  std::uint64_t next_ = 0;
+  SteadyClock::time_point sent_;
+  std::vector<double> rtts_us_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool done_ = false;
+};
+
+template <class MatchedFn>
+bool wait_matched(MatchedFn matched, double timeout_s) {
+  const auto start = SteadyClock::now();
+  while (!matched()) {
+    if (std::chrono::duration<double>(SteadyClock::now() - start).count() > timeout_s) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+int run_echo(std::uint32_t domain, double seconds) {
+  runtime::DdsContext dds("bench-echo", domain, kBenchRunId, runtime::default_qos_file());
+  DataWriter* writer =
+      dds.create_writer(dds.topic(kPongTopic, sample_type()), runtime::kDataWriterProfile);
+  Echo echo(writer);
+  dds.create_reader(dds.topic(kPingTopic, sample_type()), runtime::kDataReaderProfile, &echo,
+                    StatusMask::data_available());
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  return 0;
+}
+
+struct PingResult {
+  double median_rtt_us = 0;
+  double p99_rtt_us = 0;
+  double mean_rtt_us = 0;
+  std::size_t count = 0;
+};
+
+double percentile(std::vector<double> values, double p) {
+  std::sort(values.begin(), values.end());
+  const auto index = static_cast<std::size_t>(p * static_cast<double>(values.size() - 1));
+  return values[index];
+}
+
+PingResult run_ping(std::uint32_t domain, std::size_t pings) {
+  const auto self = runtime::executable_dir() / "maglev-bench-lockstep";
+  launcher::ChildProcess echo("echo", {self.string(), "--role", "echo", "--domain",
+                                       std::to_string(domain), "--echo-seconds", "120"});
+  runtime::DdsContext dds("bench-ping", domain, kBenchRunId, runtime::default_qos_file());
+  DataWriter* writer =
+      dds.create_writer(dds.topic(kPingTopic, sample_type()), runtime::kDataWriterProfile);
+  const std::size_t warmup = std::max<std::size_t>(10, pings / 20);
+  Pinger pinger(warmup, pings);
+  DataReader* reader = dds.create_reader(dds.topic(kPongTopic, sample_type()),
+                                         runtime::kDataReaderProfile, &pinger,
+                                         StatusMask::data_available());
+  const bool matched = wait_matched(
+      [&] {
+        PublicationMatchedStatus pub;
+        SubscriptionMatchedStatus sub;
+        writer->get_publication_matched_status(pub);
+        reader->get_subscription_matched_status(sub);
+        return pub.current_count >= 1 && sub.current_count >= 1;
+      },
+      20.0);
+  if (!matched) throw std::runtime_error("ping-pong: the echo process never matched");
+  // Both directions matched on this side; give the echo's side a moment to match too.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  pinger.start(writer);
+  if (!pinger.wait_done(std::chrono::seconds(120)))
+    throw std::runtime_error("ping-pong stalled after " + std::to_string(pinger.answered()) +
+                             " pings");
+  const std::vector<double>& rtts = pinger.rtts_us();
+  echo.send_signal(SIGKILL);
+  PingResult result;
+  result.count = rtts.size();
+  result.median_rtt_us = percentile(rtts, 0.5);
+  result.p99_rtt_us = percentile(rtts, 0.99);
+  result.mean_rtt_us = std::accumulate(rtts.begin(), rtts.end(), 0.0) / static_cast<double>(rtts.size());
+  return result;
+}
+
+// Runs maglev-run on a variant of the bench scenario; returns its summary JSON.
+nlohmann::json run_scenario(const std::string& text, const std::string& label, bool fused,
+                            std::uint32_t domain) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto scenario = dir / fmt::format("maglev-bench-{}-{}.pbtxt", getpid(), label);
+  const auto summary = dir / fmt::format("maglev-bench-{}-{}.json", getpid(), label);
+  std::ofstream(scenario) << text;
+  std::vector<std::string> argv = {(runtime::executable_dir() / "maglev-run").string(),
+                                   scenario.string(), "--summary-json", summary.string(),
+                                   "--domain", std::to_string(domain)};
+  if (fused) argv.push_back("--fused");
+  launcher::ChildProcess run(label, argv);
+  // The child's output is not needed; drain it so it never blocks on a full pipe.
+  std::thread drain_out([fd = run.stdout_fd()] { char b[4096]; while (read(fd, b, sizeof b) > 0) {} });
+  std::thread drain_err([fd = run.stderr_fd()] { char b[4096]; while (read(fd, b, sizeof b) > 0) {} });
+  int status = 0;
+  waitpid(run.pid(), &status, 0);
+  run.set_exited(status);
+  drain_out.join();
+  drain_err.join();
+  std::ifstream in(summary);
+  if (run.exit_code() != 0 || !in)
+    throw std::runtime_error("maglev-run " + label + " failed (" + run.describe_exit() + ")");
+  nlohmann::json result = nlohmann::json::parse(in);
+  std::filesystem::remove(scenario);
+  std::filesystem::remove(summary);
+  return result;
+}
+
+std::string replace_field(std::string text, const std::string& field, const std::string& value) {
+  const auto at = text.find(field + ":");
+  if (at == std::string::npos) throw std::runtime_error("bench scenario has no " + field);
+  const auto end = text.find_first_of("\n#", at);
+  return text.replace(at, end - at, field + ": " + value + " ");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const runtime::CommandLine args(
+        argc, argv, {"role", "domain", "echo-seconds", "pings", "duration", "windows", "json", "scenario"},
+        {"smoke"});
+    const auto domain = static_cast<std::uint32_t>(args.integer("domain").value_or(77));
+    runtime::setup_logging("warn");
+    if (args.value("role").value_or("") == "echo")
+      return run_echo(domain, args.number("echo-seconds").value_or(60.0));
+
+    const bool smoke = args.flag("smoke");
+    const auto pings = static_cast<std::size_t>(args.integer("pings").value_or(smoke ? 200 : 10000));
+    const double duration = args.number("duration").value_or(smoke ? 0.2 : 20.0);
+    std::vector<int> windows;
+    std::stringstream list(args.value("windows").value_or(smoke ? "16" : "16,1"));
+    for (std::string item; std::getline(list, item, ',');) windows.push_back(std::stoi(item));
+    const std::filesystem::path scenario_path =
+        args.value("scenario").value_or(std::string(MAGLEV_SOURCE_DIR) +
+                                        "/bench/scenarios/bogie_lockstep_1ms.pbtxt");
+    std::ifstream scenario_in(scenario_path);
+    if (!scenario_in) throw std::runtime_error("cannot read " + scenario_path.string());
+    const std::string base_text((std::istreambuf_iterator<char>(scenario_in)), {});
+    constexpr int kCausalHops = 4;
+
+    std::printf("maglev-bench-lockstep on %s (%u cores)\n", scenario_path.filename().c_str(),
+                std::thread::hardware_concurrency());
+    const PingResult ping = run_ping(domain, pings);
+    const double hop_us = ping.median_rtt_us / 2.0;
+    std::printf("DDS ping-pong, %zu round trips: median %.1f us, p99 %.1f us, mean %.1f us "
+                "-> one-way hop %.1f us\n",
+                ping.count, ping.median_rtt_us, ping.p99_rtt_us, ping.mean_rtt_us, hop_us);
+
+    nlohmann::json report = {{"machine_cores", std::thread::hardware_concurrency()},
+                             {"ping_pong", {{"round_trips", ping.count},
+                                            {"median_rtt_us", ping.median_rtt_us},
+                                            {"p99_rtt_us", ping.p99_rtt_us},
+                                            {"mean_rtt_us", ping.mean_rtt_us},
+                                            {"hop_us", hop_us}}},
+                             {"causal_hops_per_step", kCausalHops}};
+    const std::string timed = replace_field(base_text, "duration_s", fmt::format("{}", duration));
+    for (const int window : windows) {
+      const std::string text = replace_field(timed, "window_steps", std::to_string(window));
+      const auto result = run_scenario(text, fmt::format("w{}", window), false, domain + 1);
+      const double steps_per_s = result["steps_per_s"].get<double>();
+      const double step_us = 1e6 / steps_per_s;
+      const double ratio = step_us / (kCausalHops * hop_us);
+      std::printf("lockstep loop, window %3d: %.0f steps/s, %.1f us/step = %.2f x (%d hops x %.1f us)"
+                  "   [digest %s]\n",
+                  window, steps_per_s, step_us, ratio, kCausalHops, hop_us,
+                  result["digest"].get<std::string>().c_str());
+      report["lockstep"].push_back({{"window_steps", window}, {"steps", result["steps"]},
+                                    {"steps_per_s", steps_per_s}, {"step_us", step_us},
+                                    {"ratio_to_hops", ratio}, {"digest", result["digest"]}});
+    }
+    const auto fused = run_scenario(timed, "fused", true, domain + 2);
+    std::printf("fused runner: %.0f steps/s (%.2f us/step)   [digest %s]\n",
+                fused["steps_per_s"].get<double>(), 1e6 / fused["steps_per_s"].get<double>(),
+                fused["digest"].get<std::string>().c_str());
+    report["fused"] = {{"steps_per_s", fused["steps_per_s"]}, {"digest", fused["digest"]}};
+    if (const auto path = args.value("json")) std::ofstream(*path) << report.dump(2) << "\n";
+    return 0;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "maglev-bench-lockstep: %s\n", error.what());
+    return 1;
+  }
+}

@@ -1,0 +1,6 @@
+// maglev-amplifier: hosts one coil_amplifier participant of a scenario on DDS.
+#include "maglev/participant/participant_main.hpp"
+
+int main(int argc, char** argv) {
+  return maglev::participant::participant_main(argc, argv, "maglev-amplifier", {"coil_amplifier"});
+}

@@ -1,0 +1,71 @@
+// maglev-clock: owns simulated time for one run of a scenario.
+//
+//   maglev-clock --scenario FILE [--domain N] [--run-id N] [--qos FILE] [--log-level LEVEL]
+//                [--ready-timeout S] [--result-json FILE] [--machine-progress]
+//
+// Exit codes: 0 run complete, 1 a participant failed, 3 timeout (who is missing is named),
+// 4 bad usage or scenario, 130 interrupted.
+#include <cstdio>
+#include <fstream>
+
+#include <spdlog/spdlog.h>
+
+#include "maglev/clock/lockstep_clock.hpp"
+#include "maglev/participant/run_settings.hpp"
+#include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev/scenario/scenario.hpp"
+
+int main(int argc, char** argv) {
+  using namespace maglev;
+  using runtime::ExitCode;
+  try {
+    auto options = participant::run_setting_options();
+    options.insert({"scenario", "ready-timeout", "stall-timeout", "result-json",
+                    "progress-interval"});
+    const runtime::CommandLine args(argc, argv, options, {"machine-progress"});
+    runtime::setup_logging(args.value("log-level").value_or(""));
+    runtime::install_stop_signals();
+    const auto loaded = scenario::load_scenario(args.required("scenario"));
+    const auto settings = participant::run_settings(args, loaded.scenario);
+    const auto lockstep = scenario::effective_lockstep(loaded.scenario);
+
+    clock::ClockOptions clock;
+    clock.domain_id = settings.domain_id;
+    clock.run_id = settings.run_id;
+    clock.qos_file = settings.qos_file;
+    for (const auto& p : loaded.plan.participants) clock.participants.push_back(p.name);
+    clock.base_step_ns = loaded.plan.base_step_ns;
+    clock.final_step = loaded.plan.total_steps - 1;
+    clock.window_steps = lockstep.window_steps;
+    clock.ready_timeout_s = args.number("ready-timeout").value_or(lockstep.ready_timeout_s);
+    clock.stall_timeout_s = args.number("stall-timeout").value_or(lockstep.stall_timeout_s);
+    clock.progress_interval_s = args.number("progress-interval").value_or(1.0);
+    clock.scenario_name = loaded.scenario.name();
+    if (args.flag("machine-progress")) {
+      // The launcher reads these lines from our stdout and draws the progress line.
+      clock.on_progress = [](const nlohmann::json& progress) {
+        std::fputs(("@progress " + progress.dump() + "\n").c_str(), stdout);
+        std::fflush(stdout);
+      };
+    }
+    nlohmann::json result;
+    const int code = clock::run_clock(clock, result);
+    result["exit_code"] = code;
+    if (const auto path = args.value("result-json")) {
+      std::ofstream out(*path);
+      out << result.dump(2) << "\n";
+      if (!out) spdlog::error("cannot write {}", *path);
+    }
+    return code;
+  } catch (const runtime::UsageError& error) {
+    spdlog::error("maglev-clock: {}", error.what());
+    return ExitCode::kExitUsage;
+  } catch (const scenario::ScenarioError& error) {
+    spdlog::error("maglev-clock: invalid scenario:\n{}", error.what());
+    return ExitCode::kExitUsage;
+  } catch (const std::exception& error) {
+    spdlog::error("maglev-clock: {}", error.what());
+    return ExitCode::kExitFailed;
+  }
+}

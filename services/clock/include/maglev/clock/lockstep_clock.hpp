@@ -1,0 +1,38 @@
+#pragma once
+// The clock owns simulated time. It waits until every participant the scenario names is
+// connected, then grants steps: participants may run any step <= min(completed) + window.
+// It never sits on the data path: with a window > 1 its grants arrive before they are needed.
+// It detects failures (FAILED status, lost liveliness, stalls), aborts the run naming who,
+// and at the end combines every participant's digest and partial summary into the result.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace maglev::clock {
+
+struct ClockOptions {
+  std::uint32_t domain_id = 0;
+  std::uint32_t run_id = 1;
+  std::filesystem::path qos_file;
+  std::vector<std::string> participants;  // every name the scenario lists
+  std::int64_t base_step_ns = 0;
+  std::int64_t final_step = 0;
+  std::uint32_t window_steps = 16;
+  double ready_timeout_s = 30.0;
+  double stall_timeout_s = 10.0;
+  double progress_interval_s = 1.0;
+  // Called with {step, total, sim_time_s, wall_time_s, steps_per_s, real_time_factor};
+  // unset: progress goes to the log.
+  std::function<void(const nlohmann::json&)> on_progress;
+  std::string scenario_name;
+};
+
+// Runs the clock; fills `result` (status, digest, timing, metrics) and returns the exit code.
+int run_clock(const ClockOptions& options, nlohmann::json& result);
+
+}  // namespace maglev::clock

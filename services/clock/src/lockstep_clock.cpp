@@ -1,0 +1,308 @@
+#include "maglev/clock/lockstep_clock.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include "maglev/core/digest.hpp"
+#include "maglev/core/run_metrics.hpp"
+#include "maglev/runtime/dds_context.hpp"
+#include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev_commonPubSubTypes.h"
+
+namespace maglev::clock {
+
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using SteadyClock = std::chrono::steady_clock;
+using runtime::ExitCode;
+
+namespace {
+
+struct ParticipantRecord {
+  bool seen = false;
+  bool lost = false;
+  control::ParticipantState state = control::STARTING;
+  std::int64_t completed = -1;
+  std::uint64_t digest = 0;
+  std::uint64_t samples = 0;
+  std::string detail;
+  std::string summary_json;
+  InstanceHandle_t writer;
+};
+
+class Clock final : public DataReaderListener {
+ public:
+  explicit Clock(const ClockOptions& options) : options_(options) {
+    for (const auto& name : options_.participants) table_[name];
+    dds_ = std::make_unique<runtime::DdsContext>("clock", options_.domain_id, options_.run_id,
+                                                 options_.qos_file);
+    grant_writer_ = dds_->create_writer(
+        dds_->topic(runtime::kGrantTopic,
+                    TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
+        runtime::kControlWriterProfile);
+    status_reader_ = dds_->create_reader(
+        dds_->topic(runtime::kStatusTopic,
+                    TypeSupport(std::make_unique<control::ParticipantStatusPubSubType>().release())),
+        runtime::kControlReaderProfile, this,
+        StatusMask::data_available() << StatusMask::liveliness_changed());
+  }
+  ~Clock() override { dds_.reset(); }
+
+  int run(nlohmann::json& result);
+
+  void on_data_available(DataReader* reader) override {
+    control::ParticipantStatus status;
+    SampleInfo info;
+    const std::lock_guard lock(mutex_);
+    while (reader->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || status.run_id() != options_.run_id) continue;
+      const auto found = table_.find(status.name());
+      if (found == table_.end()) {
+        if (strangers_.insert(status.name()).second)
+          spdlog::warn("status from '{}', which the scenario does not name: ignored",
+                       status.name());
+        continue;
+      }
+      ParticipantRecord& record = found->second;
+      record.seen = true;
+      record.state = status.state();
+      record.completed = std::max(record.completed, status.completed_step());
+      record.digest = status.digest();
+      record.samples = status.samples_published();
+      record.detail = status.detail();
+      record.writer = info.publication_handle;
+      if (!status.summary_json().empty()) record.summary_json = status.summary_json();
+    }
+    if (running_) extend_grant_locked();
+    changed_.notify_all();
+  }
+
+  void on_liveliness_changed(DataReader*, const LivelinessChangedStatus& status) override {
+    if (status.not_alive_count_change <= 0) return;
+    const std::lock_guard lock(mutex_);
+    for (auto& [name, record] : table_)
+      if (record.seen && record.writer == status.last_publication_handle &&
+          record.state != control::DONE)
+        record.lost = true;
+    changed_.notify_all();
+  }
+
+ private:
+  std::int64_t min_completed_locked() const {
+    std::int64_t minimum = options_.final_step;
+    for (const auto& [name, record] : table_) minimum = std::min(minimum, record.completed);
+    return minimum;
+  }
+
+  void publish_grant_locked(std::int64_t through, bool complete, bool abort,
+                            const std::string& reason) {
+    control::StepGrant grant;
+    grant.run_id(options_.run_id);
+    grant.through_step(through);
+    grant.final_step(options_.final_step);
+    grant.complete(complete);
+    grant.abort(abort);
+    grant.reason(reason);
+    if (!grant_writer_->write(&grant)) spdlog::error("clock: could not publish a grant");
+  }
+
+  void extend_grant_locked() {
+    const std::int64_t through =
+        std::min(min_completed_locked() + static_cast<std::int64_t>(options_.window_steps),
+                 options_.final_step);
+    if (through > granted_) {
+      granted_ = through;
+      publish_grant_locked(through, false, false, "");
+    }
+  }
+
+  void abort_locked(const std::string& reason, nlohmann::json& result) {
+    spdlog::error("run aborted: {}", reason);
+    publish_grant_locked(granted_, false, true, reason);
+    result["status"] = "failed";
+    result["message"] = reason;
+  }
+
+  std::string describe_not_ready_locked() const {
+    std::string missing;
+    std::string waiting;
+    for (const auto& [name, record] : table_) {
+      if (!record.seen) {
+        missing += (missing.empty() ? "" : ", ") + name;
+      } else if (record.state == control::STARTING) {
+        waiting += (waiting.empty() ? "" : "; ") + name + " (" + record.detail + ")";
+      }
+    }
+    std::string text;
+    if (!missing.empty()) text += "never started: " + missing;
+    if (!waiting.empty()) text += (text.empty() ? "" : "; ") + std::string("not connected: ") + waiting;
+    return text;
+  }
+
+  void print_progress(std::int64_t step, double wall_s) const {
+    const std::int64_t total = options_.final_step + 1;
+    const double sim_s = static_cast<double>(step + 1) * static_cast<double>(options_.base_step_ns) * 1e-9;
+    const double steps_per_s = wall_s > 0 ? static_cast<double>(step + 1) / wall_s : 0.0;
+    const double rtf = wall_s > 0 ? sim_s / wall_s : 0.0;
+    if (options_.on_progress) {
+      options_.on_progress({{"step", step + 1}, {"total", total}, {"sim_time_s", sim_s},
+                            {"wall_time_s", wall_s}, {"steps_per_s", steps_per_s},
+                            {"real_time_factor", rtf}});
+    } else {
+      spdlog::info("step {}/{} ({:.0f} %), sim {:.3f} s, {:.0f} steps/s, {:.2f}x real time",
+                   step + 1, total, 100.0 * static_cast<double>(step + 1) / static_cast<double>(total),
+                   sim_s, steps_per_s, rtf);
+    }
+  }
+
+  ClockOptions options_;
+  std::map<std::string, ParticipantRecord> table_;
+  std::set<std::string> strangers_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool running_ = false;
+  std::int64_t granted_ = -1;
+  std::unique_ptr<runtime::DdsContext> dds_;
+  DataWriter* grant_writer_ = nullptr;
+  DataReader* status_reader_ = nullptr;
+};
+
+int Clock::run(nlohmann::json& result) {
+  const auto seconds_since = [](SteadyClock::time_point t) {
+    return std::chrono::duration<double>(SteadyClock::now() - t).count();
+  };
+  result = {{"scenario", options_.scenario_name}, {"run_id", options_.run_id},
+            {"steps", options_.final_step + 1},
+            {"sim_time_s", static_cast<double>(options_.final_step + 1) *
+                               static_cast<double>(options_.base_step_ns) * 1e-9}};
+  const auto started = SteadyClock::now();
+  std::unique_lock lock(mutex_);
+  // 1. Everyone connected.
+  auto last_report = started;
+  for (;;) {
+    const bool all_ready = std::all_of(table_.begin(), table_.end(), [](const auto& entry) {
+      return entry.second.seen && entry.second.state != control::STARTING;
+    });
+    if (all_ready) break;
+    for (const auto& [name, record] : table_)
+      if (record.state == control::FAILED) {
+        abort_locked("participant '" + name + "' failed before the start: " + record.detail, result);
+        result["failed_participant"] = name;
+        return ExitCode::kExitFailed;
+      }
+    if (runtime::stop_requested()) {
+      abort_locked("clock interrupted before the start", result);
+      return ExitCode::kExitInterrupted;
+    }
+    if (seconds_since(started) > options_.ready_timeout_s) {
+      const std::string what = describe_not_ready_locked();
+      abort_locked("timed out after " + std::to_string(static_cast<int>(options_.ready_timeout_s)) +
+                       " s waiting for participants: " + what,
+                   result);
+      result["missing"] = nlohmann::json::array();
+      for (const auto& [name, record] : table_)
+        if (!record.seen || record.state == control::STARTING) result["missing"].push_back(name);
+      return ExitCode::kExitTimeout;
+    }
+    if (seconds_since(last_report) > 2.0) {
+      spdlog::info("waiting for participants: {}", describe_not_ready_locked());
+      last_report = SteadyClock::now();
+    }
+    changed_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+  spdlog::info("all {} participants connected after {:.2f} s; running {} steps", table_.size(),
+               seconds_since(started), options_.final_step + 1);
+
+  // 2. Run.
+  const auto run_started = SteadyClock::now();
+  running_ = true;
+  extend_grant_locked();
+  auto last_progress = run_started;
+  auto last_change = run_started;
+  std::int64_t last_min = min_completed_locked();
+  for (;;) {
+    changed_.wait_for(lock, std::chrono::milliseconds(20));
+    for (const auto& [name, record] : table_) {
+      if (record.state == control::FAILED) {
+        abort_locked("participant '" + name + "' failed: " + record.detail, result);
+        result["failed_participant"] = name;
+        return ExitCode::kExitFailed;
+      }
+      if (record.lost) {
+        abort_locked("participant '" + name + "' stopped responding at step " +
+                         std::to_string(record.completed + 1) + " (DDS liveliness lost)",
+                     result);
+        result["failed_participant"] = name;
+        return ExitCode::kExitFailed;
+      }
+    }
+    if (runtime::stop_requested()) {
+      abort_locked("clock interrupted at step " + std::to_string(min_completed_locked() + 1), result);
+      return ExitCode::kExitInterrupted;
+    }
+    const bool all_done = std::all_of(table_.begin(), table_.end(), [](const auto& entry) {
+      return entry.second.state == control::DONE;
+    });
+    if (all_done) break;
+    const std::int64_t minimum = min_completed_locked();
+    if (minimum != last_min) {
+      last_min = minimum;
+      last_change = SteadyClock::now();
+    } else if (seconds_since(last_change) > options_.stall_timeout_s) {
+      std::string slowest;
+      for (const auto& [name, record] : table_)
+        if (record.completed == minimum) slowest += (slowest.empty() ? "" : ", ") + name;
+      abort_locked("run stalled at step " + std::to_string(minimum + 1) + " for " +
+                       std::to_string(static_cast<int>(options_.stall_timeout_s)) +
+                       " s; slowest: " + slowest,
+                   result);
+      return ExitCode::kExitTimeout;
+    }
+    if (seconds_since(last_progress) >= options_.progress_interval_s) {
+      print_progress(minimum, seconds_since(run_started));
+      last_progress = SteadyClock::now();
+    }
+  }
+  const double wall_s = seconds_since(run_started);
+  print_progress(options_.final_step, wall_s);
+
+  // 3. Result: digests, partial summaries, and tell everyone to go.
+  std::map<std::string, std::uint64_t> digests;
+  std::vector<nlohmann::json> partials;
+  nlohmann::json participants = nlohmann::json::object();
+  for (const auto& [name, record] : table_) {
+    digests[name] = record.digest;
+    participants[name] = {{"digest", digest_hex(record.digest)}, {"samples", record.samples}};
+    if (!record.summary_json.empty()) partials.push_back(nlohmann::json::parse(record.summary_json));
+  }
+  publish_grant_locked(options_.final_step, true, false, "");
+  lock.unlock();
+  grant_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  result["status"] = "ok";
+  result["wall_time_s"] = wall_s;
+  result["steps_per_s"] = static_cast<double>(options_.final_step + 1) / wall_s;
+  result["real_time_factor"] = result["sim_time_s"].get<double>() / wall_s;
+  result["digest"] = digest_hex(combine_run_digest(digests));
+  result["participants"] = participants;
+  result["metrics"] = merge_partial_metrics(partials);
+  spdlog::info("run complete: {} steps in {:.3f} s, digest {}", options_.final_step + 1, wall_s,
+               result["digest"].get<std::string>());
+  return ExitCode::kExitOk;
+}
+
+}  // namespace
+
+int run_clock(const ClockOptions& options, nlohmann::json& result) {
+  Clock clock(options);
+  return clock.run(result);
+}
+
+}  // namespace maglev::clock

@@ -1,0 +1,6 @@
+// maglev-controller: hosts one bogie_controller participant of a scenario on DDS.
+#include "maglev/participant/participant_main.hpp"
+
+int main(int argc, char** argv) {
+  return maglev::participant::participant_main(argc, argv, "maglev-controller", {"bogie_controller"});
+}

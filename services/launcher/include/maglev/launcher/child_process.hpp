@@ -1,0 +1,55 @@
+#pragma once
+// A child process started with posix_spawn in its own process group, its stdout and stderr
+// on pipes. Killed and reaped if still running when the object goes.
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace maglev::launcher {
+
+class ChildProcess {
+ public:
+  ChildProcess(std::string name, std::vector<std::string> argv);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  const std::string& name() const { return name_; }
+  pid_t pid() const { return pid_; }
+  int stdout_fd() const { return stdout_fd_; }
+  int stderr_fd() const { return stderr_fd_; }
+  void close_stdout();
+  void close_stderr();
+
+  void send_signal(int signal_number) const;
+  bool running() const { return running_; }
+  // Records the waitpid() status of this child.
+  void set_exited(int wait_status);
+  int exit_code() const { return exit_code_; }        // -1 if killed by a signal
+  int term_signal() const { return term_signal_; }    // 0 if it exited normally
+  std::string describe_exit() const;                  // "exit code 1" / "killed by signal 9 (Killed)"
+
+ private:
+  std::string name_;
+  pid_t pid_ = -1;
+  int stdout_fd_ = -1;
+  int stderr_fd_ = -1;
+  bool running_ = false;
+  int exit_code_ = 0;
+  int term_signal_ = 0;
+};
+
+// Splits a byte stream into lines.
+class LineBuffer {
+ public:
+  // Appends bytes; returns complete lines (without '\n').
+  std::vector<std::string> feed(const char* data, std::size_t size);
+  // What is left without a final newline.
+  std::string flush();
+
+ private:
+  std::string pending_;
+};
+
+}  // namespace maglev::launcher

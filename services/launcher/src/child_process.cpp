@@ -1,0 +1,106 @@
+#include "maglev/launcher/child_process.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <spawn.h>
+#include <stdexcept>
+#include <utility>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace maglev::launcher {
+
+ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv)
+    : name_(std::move(name)) {
+  int out_pipe[2];
+  int err_pipe[2];
+  if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  // Own process group: a terminal's Ctrl-C reaches the launcher only, which stops the
+  // children in order instead of all at once.
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  std::vector<char*> args;
+  for (auto& arg : argv) args.push_back(arg.data());
+  args.push_back(nullptr);
+  const int rc = posix_spawn(&pid_, args[0], &actions, &attributes, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  close(out_pipe[1]);
+  close(err_pipe[1]);
+  if (rc != 0) {
+    close(out_pipe[0]);
+    close(err_pipe[0]);
+    throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  }
+  stdout_fd_ = out_pipe[0];
+  stderr_fd_ = err_pipe[0];
+  running_ = true;
+}
+
+ChildProcess::~ChildProcess() {
+  if (running_) {
+    send_signal(SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+  close_stdout();
+  close_stderr();
+}
+
+void ChildProcess::close_stdout() {
+  if (stdout_fd_ >= 0) close(stdout_fd_);
+  stdout_fd_ = -1;
+}
+
+void ChildProcess::close_stderr() {
+  if (stderr_fd_ >= 0) close(stderr_fd_);
+  stderr_fd_ = -1;
+}
+
+void ChildProcess::send_signal(int signal_number) const {
+  if (running_) kill(pid_, signal_number);
+}
+
+void ChildProcess::set_exited(int wait_status) {
+  running_ = false;
+  if (WIFEXITED(wait_status)) {
+    exit_code_ = WEXITSTATUS(wait_status);
+    term_signal_ = 0;
+  } else if (WIFSIGNALED(wait_status)) {
+    exit_code_ = -1;
+    term_signal_ = WTERMSIG(wait_status);
+  }
+}
+
+std::string ChildProcess::describe_exit() const {
+  if (running_) return "running";
+  if (term_signal_ != 0)
+    return "killed by signal " + std::to_string(term_signal_) + " (" + strsignal(term_signal_) + ")";
+  return "exit code " + std::to_string(exit_code_);
+}
+
+std::vector<std::string> LineBuffer::feed(const char* data, std::size_t size) {
+  std::vector<std::string> lines;
+  pending_.append(data, size);
+  std::size_t start = 0;
+  for (std::size_t newline; (newline = pending_.find('\n', start)) != std::string::npos;
+       start = newline + 1)
+    lines.push_back(pending_.substr(start, newline - start));
+  pending_.erase(0, start);
+  return lines;
+}
+
+std::string LineBuffer::flush() { return std::exchange(pending_, {}); }
+
+}  // namespace maglev::launcher

@@ -1,0 +1,88 @@
+#include "maglev/launcher/summary.hpp"
+
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace maglev::launcher {
+
+namespace {
+constexpr double kMmPerM = 1e3;
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+double number(const nlohmann::json& j, const char* key, double fallback = 0.0) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
+}
+
+std::string dof_row(const char* label, const nlohmann::json& m, double scale, const char* unit) {
+  const bool excited = m.value("excited", false);
+  if (!excited) return fmt::format("  {:<6} not excited (stays at {:.4f} {})\n", label,
+                                   number(m, "reference") * scale, unit);
+  const std::string settling =
+      m.value("settled", true) ? fmt::format("{:8.3f} s", number(m, "settling_time_s"))
+                               : std::string("  not settled");
+  return fmt::format("  {:<6} {:+10.4f} {:<3} at {:6.3f} s  {:6.1f} %   {}  {:9.4f} {}\n", label,
+                     number(m, "peak_deviation") * scale, unit, number(m, "peak_time_s"),
+                     number(m, "overshoot_pct"), settling, number(m, "rms_deviation") * scale, unit);
+}
+}  // namespace
+
+std::string format_summary(const nlohmann::json& result) {
+  std::string text;
+  const double steps = number(result, "steps");
+  text += fmt::format("run '{}' ({}): {:.0f} steps, {:.3f} s simulated in {:.3f} s wall — "
+                      "{:.0f} steps/s, {:.2f}x real time\n",
+                      result.value("scenario", std::string("?")),
+                      result.value("mode", std::string("distributed")), steps,
+                      number(result, "sim_time_s"), number(result, "wall_time_s"),
+                      number(result, "steps_per_s"), number(result, "real_time_factor"));
+  text += fmt::format("digest {}\n", result.value("digest", std::string("-")));
+  const auto& metrics = result.contains("metrics") ? result["metrics"] : nlohmann::json::object();
+  if (metrics.contains("bogie")) {
+    const auto& bogie = metrics["bogie"];
+    text += "  DOF    peak deviation       at      overshoot  2% settling   RMS deviation\n";
+    text += dof_row("z", bogie["dof"]["z"], kMmPerM, "mm");
+    text += dof_row("alpha", bogie["dof"]["alpha"], kDegPerRad, "deg");
+    text += dof_row("beta", bogie["dof"]["beta"], kDegPerRad, "deg");
+    const auto& gaps = bogie["pole_gaps"];
+    std::string rms;
+    std::string range;
+    for (std::size_t i = 0; i < 4; ++i) {
+      rms += fmt::format(" {:.4f}", gaps["rms_error"][i].get<double>() * kMmPerM);
+      range += fmt::format(" {:.3f}..{:.3f}", gaps["min"][i].get<double>() * kMmPerM,
+                           gaps["max"][i].get<double>() * kMmPerM);
+    }
+    text += fmt::format("  pole gaps: RMS error{} mm (all {:.4f} mm); range{} mm\n", rms,
+                        number(gaps, "rms_error_all") * kMmPerM, range);
+  }
+  if (metrics.contains("coils")) {
+    const auto& coils = metrics["coils"];
+    text += fmt::format("  coils: energy {:.3f} J, peak current {:.3f} A, RMS current {:.3f} A",
+                        number(coils, "energy_j"), number(coils, "peak_current_a"),
+                        number(coils, "rms_current_a"));
+    const double saturated = number(coils, "supply_saturated_samples");
+    const double limited = number(coils, "current_limited_samples");
+    if (saturated > 0 || limited > 0)
+      text += fmt::format(" ({:.0f} supply-saturated, {:.0f} current-limited coil steps)",
+                          saturated, limited);
+    text += "\n";
+  }
+  if (metrics.contains("gap_sensors")) {
+    const auto& sensors = metrics["gap_sensors"];
+    text += fmt::format("  gap sensors: {:.0f} readings, {:.0f} saturated, {:.0f} dropouts\n",
+                        number(sensors, "samples") * 4, number(sensors, "saturated_readings"),
+                        number(sensors, "dropout_readings"));
+  }
+  return text;
+}
+
+nlohmann::json summary_json(const nlohmann::json& result) {
+  nlohmann::json out;
+  for (const char* key : {"scenario", "mode", "run_id", "status", "message", "failed_participant",
+                          "steps", "sim_time_s", "wall_time_s", "steps_per_s", "real_time_factor",
+                          "digest", "participants", "metrics"})
+    if (result.contains(key)) out[key] = result[key];
+  return out;
+}
+
+}  // namespace maglev::launcher

@@ -1,0 +1,78 @@
+#include "maglev/participant/participant_main.hpp"
+
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
+#include "maglev/participant/run_settings.hpp"
+#include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev/scenario/component_factory.hpp"
+#include "maglev/scenario/scenario.hpp"
+
+namespace maglev::participant {
+
+int participant_main(int argc, char** argv, std::string_view program,
+                     std::initializer_list<std::string_view> accepted_kinds) {
+  using runtime::ExitCode;
+  std::string name = std::string(program);
+  try {
+    auto options = run_setting_options();
+    options.insert({"scenario", "participant"});
+    const runtime::CommandLine args(argc, argv, options, {"help"});
+    if (args.flag("help")) {
+      spdlog::info("usage: {} --scenario FILE --participant NAME [--domain N] [--run-id N] "
+                   "[--qos FILE] [--log-level LEVEL]",
+                   program);
+      return ExitCode::kExitOk;
+    }
+    runtime::setup_logging(args.value("log-level").value_or(""));
+    runtime::install_stop_signals();
+    const auto loaded = scenario::load_scenario(args.required("scenario"));
+    name = args.required("participant");
+    const auto& plan = loaded.plan;
+    const auto& me = plan.participant(name);
+    if (std::find(accepted_kinds.begin(), accepted_kinds.end(), me.kind) == accepted_kinds.end())
+      throw runtime::UsageError("participant '" + name + "' is a " + me.kind + ", which " +
+                                std::string(program) + " does not run (see maglev-run --print-commands)");
+    const RunSettings settings = run_settings(args, loaded.scenario);
+    const auto lockstep = scenario::effective_lockstep(loaded.scenario);
+
+    runtime::HostOptions host;
+    host.name = name;
+    host.domain_id = settings.domain_id;
+    host.run_id = settings.run_id;
+    host.qos_file = settings.qos_file;
+    host.engine.base_step_ns = plan.base_step_ns;
+    host.engine.period_steps = me.period_steps;
+    host.engine.final_step = plan.total_steps - 1;
+    for (const auto& input : me.inputs)
+      host.engine.input_producer_periods.push_back(
+          plan.participant(plan.producer_of_topic.at(input.topic)).period_steps);
+    for (const auto& output : me.outputs) {
+      const auto consumers = plan.consumers_of_topic.find(output.topic);
+      host.expected_readers.push_back(
+          consumers == plan.consumers_of_topic.end() ? 0 : consumers->second.size());
+    }
+    host.window_steps = lockstep.window_steps;
+    host.ready_timeout_s = lockstep.ready_timeout_s;
+    host.stall_timeout_s = lockstep.stall_timeout_s;
+
+    auto component = scenario::make_component(loaded, name);
+    spdlog::debug("{} ({}) on domain {}, run {}, period {} steps", name, me.kind,
+                  settings.domain_id, settings.run_id, me.period_steps);
+    runtime::ParticipantHost participant(*component, host);
+    return participant.run();
+  } catch (const runtime::UsageError& error) {
+    spdlog::error("{}: {}", program, error.what());
+    return ExitCode::kExitUsage;
+  } catch (const scenario::ScenarioError& error) {
+    spdlog::error("{}: invalid scenario:\n{}", program, error.what());
+    return ExitCode::kExitUsage;
+  } catch (const std::exception& error) {
+    spdlog::error("{}: {}", name, error.what());
+    return ExitCode::kExitFailed;
+  }
+}
+
+}  // namespace maglev::participant

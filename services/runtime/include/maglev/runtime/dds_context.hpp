@@ -1,0 +1,62 @@
+#pragma once
+// Owns one process's DDS entities: the participant (from the shipped XML profile), one
+// publisher and one subscriber in the run's partition, and every topic. Deletes them all, in
+// reverse order, when it goes. Listeners passed in must outlive the context.
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace maglev::runtime {
+
+inline constexpr const char* kStatusTopic = "maglev/control/status";
+inline constexpr const char* kGrantTopic = "maglev/control/grant";
+inline constexpr const char* kDataWriterProfile = "maglev_data_writer";
+inline constexpr const char* kDataReaderProfile = "maglev_data_reader";
+inline constexpr const char* kControlWriterProfile = "maglev_control_writer";
+inline constexpr const char* kControlReaderProfile = "maglev_control_reader";
+
+// The partition every entity of run `run_id` lives in: two runs never see each other.
+std::string run_partition(std::uint32_t run_id);
+
+class DdsContext {
+ public:
+  DdsContext(const std::string& participant_name, std::uint32_t domain_id, std::uint32_t run_id,
+             const std::filesystem::path& qos_file);
+  ~DdsContext();
+  DdsContext(const DdsContext&) = delete;
+  DdsContext& operator=(const DdsContext&) = delete;
+
+  // The topic of that name, created (and its type registered) on first use.
+  eprosima::fastdds::dds::Topic* topic(const std::string& name,
+                                       const eprosima::fastdds::dds::TypeSupport& type);
+  eprosima::fastdds::dds::DataWriter* create_writer(
+      eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+      eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::none());
+  eprosima::fastdds::dds::DataReader* create_reader(
+      eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+      eprosima::fastdds::dds::DataReaderListener* listener,
+      const eprosima::fastdds::dds::StatusMask& mask);
+  eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace maglev::runtime

@@ -1,0 +1,55 @@
+#pragma once
+// Hosts one pure component as a lockstep DDS participant: one writer per output port, one
+// reader per input port, the status writer and the grant reader. Samples drive a StepEngine
+// from the readers' listener threads, so a step runs the moment its inputs arrive (no extra
+// thread hop), and publishes from there.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "maglev/core/component.hpp"
+#include "maglev/core/step_engine.hpp"
+
+namespace maglev::runtime {
+
+struct HostOptions {
+  std::string name;
+  std::uint32_t domain_id = 0;
+  std::uint32_t run_id = 1;
+  std::filesystem::path qos_file;
+  StepEngineConfig engine;
+  std::vector<std::size_t> expected_readers;  // per output port: consumers named by the scenario
+  std::uint32_t window_steps = 16;            // the clock's window; progress is reported twice per window
+  double ready_timeout_s = 30.0;
+  double stall_timeout_s = 10.0;
+};
+
+// Exit codes of participant processes (and of the clock).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailed = 1,       // this process met an error (model, protocol, DDS)
+  kExitAborted = 2,      // the run was aborted (another participant failed, or the clock)
+  kExitTimeout = 3,      // nobody started the run, or it stalled
+  kExitUsage = 4,        // bad command line or scenario
+  kExitInterrupted = 130,
+};
+
+class ParticipantHost {
+ public:
+  ParticipantHost(Component& component, HostOptions options);
+  ~ParticipantHost();
+  ParticipantHost(const ParticipantHost&) = delete;
+  ParticipantHost& operator=(const ParticipantHost&) = delete;
+
+  // Connects, runs every step, reports; returns the process exit code.
+  int run();
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace maglev::runtime

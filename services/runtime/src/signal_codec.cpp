@@ -1,0 +1,152 @@
+#include "maglev/runtime/signal_codec.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "maglev_bogie.h"
+#include "maglev_bogiePubSubTypes.h"
+
+namespace maglev::runtime {
+namespace {
+
+template <class IdlT>
+void set_stamp(IdlT& sample, const Stamp& stamp) {
+  sample.stamp().run_id(stamp.run_id);
+  sample.stamp().step(stamp.step);
+  sample.stamp().sim_time_ns(stamp.sim_time_ns);
+}
+
+template <class IdlT>
+Stamp get_stamp(const IdlT& sample) {
+  return Stamp{sample.stamp().run_id(), sample.stamp().step(), sample.stamp().sim_time_ns()};
+}
+
+template <class To, class From, std::size_t N>
+std::array<To, N> copy_array(const std::array<From, N>& from) {
+  std::array<To, N> to{};
+  std::copy(from.begin(), from.end(), to.begin());
+  return to;
+}
+
+// ---- per-signal field mapping
+
+void to_idl(const BogieTruth& s, bogie::PlantState& d) {
+  d.z_m(s.z_m);
+  d.alpha_rad(s.alpha_rad);
+  d.beta_rad(s.beta_rad);
+  d.z_rate_m_s(s.z_rate_m_s);
+  d.alpha_rate_rad_s(s.alpha_rate_rad_s);
+  d.beta_rate_rad_s(s.beta_rate_rad_s);
+  d.pole_gap_m(s.pole_gap_m);
+  d.pole_force_n(s.pole_force_n);
+  d.coil_force_n(s.coil_force_n);
+  d.disturbance().force_z_n(s.disturbance.force_z_n);
+  d.disturbance().torque_alpha_nm(s.disturbance.torque_alpha_nm);
+  d.disturbance().torque_beta_nm(s.disturbance.torque_beta_nm);
+  d.disturbance().pole_load_n(s.disturbance.pole_load_n);
+}
+void from_idl(const bogie::PlantState& d, BogieTruth& s) {
+  s.z_m = d.z_m();
+  s.alpha_rad = d.alpha_rad();
+  s.beta_rad = d.beta_rad();
+  s.z_rate_m_s = d.z_rate_m_s();
+  s.alpha_rate_rad_s = d.alpha_rate_rad_s();
+  s.beta_rate_rad_s = d.beta_rate_rad_s();
+  s.pole_gap_m = d.pole_gap_m();
+  s.pole_force_n = d.pole_force_n();
+  s.coil_force_n = d.coil_force_n();
+  s.disturbance.force_z_n = d.disturbance().force_z_n();
+  s.disturbance.torque_alpha_nm = d.disturbance().torque_alpha_nm();
+  s.disturbance.torque_beta_nm = d.disturbance().torque_beta_nm();
+  s.disturbance.pole_load_n = d.disturbance().pole_load_n();
+}
+
+void to_idl(const GapReadings& s, bogie::GapMeasurement& d) {
+  d.gap_m(s.gap_m);
+  d.status(copy_array<std::uint32_t>(s.status));
+}
+void from_idl(const bogie::GapMeasurement& d, GapReadings& s) {
+  s.gap_m = d.gap_m();
+  s.status = copy_array<std::uint32_t>(d.status());
+}
+
+void to_idl(const CoilVoltages& s, bogie::CoilCommand& d) { d.voltage_v(s.voltage_v); }
+void from_idl(const bogie::CoilCommand& d, CoilVoltages& s) { s.voltage_v = d.voltage_v(); }
+
+void to_idl(const CoilCurrents& s, bogie::CoilCurrent& d) {
+  d.current_a(s.current_a);
+  d.voltage_v(s.voltage_v);
+  d.status(copy_array<std::uint32_t>(s.status));
+}
+void from_idl(const bogie::CoilCurrent& d, CoilCurrents& s) {
+  s.current_a = d.current_a();
+  s.voltage_v = d.voltage_v();
+  s.status = copy_array<std::uint32_t>(d.status());
+}
+
+template <class SignalT, class IdlT, class PubSubT>
+class TypedCodec final : public SignalCodec {
+ public:
+  explicit TypedCodec(std::string_view type_name) : type_name_(type_name) {}
+  std::size_t signal_index() const override { return kSignalIndex<SignalT>; }
+  std::string_view idl_type_name() const override { return type_name_; }
+  eprosima::fastdds::dds::TypeSupport make_type_support() const override {
+    // TypeSupport owns the pointer it is given (the Fast DDS API offers no other form).
+    return eprosima::fastdds::dds::TypeSupport(std::make_unique<PubSubT>().release());
+  }
+  std::shared_ptr<void> make_sample() const override { return std::make_shared<IdlT>(); }
+  void encode(const Stamp& stamp, const Signal& value, void* sample) const override {
+    auto& typed = *static_cast<IdlT*>(sample);
+    set_stamp(typed, stamp);
+    to_idl(std::get<SignalT>(value), typed);
+  }
+  Stamp decode(const void* sample, Signal& value) const override {
+    const auto& typed = *static_cast<const IdlT*>(sample);
+    SignalT decoded;
+    from_idl(typed, decoded);
+    value = decoded;
+    return get_stamp(typed);
+  }
+  void serialize(const void* sample, std::vector<std::uint8_t>& bytes) const override {
+    PubSubT type;
+    const std::uint32_t max_size = type.getSerializedSizeProvider(const_cast<void*>(sample))();
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(max_size);
+    if (!type.serialize(const_cast<void*>(sample), &payload))
+      throw std::runtime_error("CDR serialization of " + std::string(type_name_) + " failed");
+    bytes.assign(payload.data, payload.data + payload.length);
+  }
+  void deserialize(const std::uint8_t* bytes, std::size_t size, void* sample) const override {
+    PubSubT type;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
+    std::copy_n(bytes, size, payload.data);
+    payload.length = static_cast<std::uint32_t>(size);
+    if (!type.deserialize(&payload, sample))
+      throw std::runtime_error("CDR bytes do not decode as " + std::string(type_name_));
+  }
+
+ private:
+  std::string_view type_name_;
+};
+
+}  // namespace
+
+const SignalCodec& codec_for(std::size_t signal_index) {
+  static const TypedCodec<BogieTruth, bogie::PlantState, bogie::PlantStatePubSubType> truth(
+      "maglev::bogie::PlantState");
+  static const TypedCodec<GapReadings, bogie::GapMeasurement, bogie::GapMeasurementPubSubType>
+      gaps("maglev::bogie::GapMeasurement");
+  static const TypedCodec<CoilVoltages, bogie::CoilCommand, bogie::CoilCommandPubSubType> command(
+      "maglev::bogie::CoilCommand");
+  static const TypedCodec<CoilCurrents, bogie::CoilCurrent, bogie::CoilCurrentPubSubType> current(
+      "maglev::bogie::CoilCurrent");
+  static const SignalCodec* const table[] = {&truth, &gaps, &command, &current};
+  static_assert(std::size(table) == std::variant_size_v<Signal>);
+  if (signal_index >= std::size(table))
+    throw std::out_of_range("no codec for signal index " + std::to_string(signal_index));
+  return *table[signal_index];
+}
+
+}  // namespace maglev::runtime

@@ -1,0 +1,117 @@
+#include "maglev/runtime/signal_codec.hpp"
+
+#include <gtest/gtest.h>
+
+#include "maglev/runtime/cli.hpp"
+
+namespace maglev::runtime {
+namespace {
+
+TEST(SignalCodec, TableMatchesTheSignalVariant) {
+  for (std::size_t i = 0; i < std::variant_size_v<Signal>; ++i)
+    EXPECT_EQ(codec_for(i).signal_index(), i) << "codec table out of order at " << i;
+  EXPECT_EQ(codec_for<GapReadings>().idl_type_name(), "maglev::bogie::GapMeasurement");
+  EXPECT_THROW(codec_for(std::variant_size_v<Signal>), std::out_of_range);
+}
+
+template <class T>
+T round_trip(const T& value, const Stamp& stamp, Stamp& decoded_stamp, std::vector<std::uint8_t>& bytes) {
+  const SignalCodec& codec = codec_for<T>();
+  auto sample = codec.make_sample();
+  codec.encode(stamp, value, sample.get());
+  codec.serialize(sample.get(), bytes);
+  auto back = codec.make_sample();
+  codec.deserialize(bytes.data(), bytes.size(), back.get());
+  Signal decoded;
+  decoded_stamp = codec.decode(back.get(), decoded);
+  return std::get<T>(decoded);
+}
+
+TEST(SignalCodec, EverySignalSurvivesCdrBytesUnchanged) {
+  const Stamp stamp{7, 123456789012ULL, 987654321098765LL};
+  Stamp got;
+  std::vector<std::uint8_t> bytes;
+
+  BogieTruth truth;
+  truth.z_m = 0.02721;
+  truth.alpha_rad = -1e-3;
+  truth.beta_rate_rad_s = 0.5;
+  truth.pole_gap_m = {1, 2, 3, 4};
+  truth.coil_force_n = {-1, -2, -3, -4};
+  truth.disturbance.torque_beta_nm = 0.03;
+  truth.disturbance.pole_load_n = {16, 0, 0, 0};
+  const BogieTruth truth_back = round_trip(truth, stamp, got, bytes);
+  EXPECT_EQ(truth_back.z_m, truth.z_m);
+  EXPECT_EQ(truth_back.alpha_rad, truth.alpha_rad);
+  EXPECT_EQ(truth_back.beta_rate_rad_s, truth.beta_rate_rad_s);
+  EXPECT_EQ(truth_back.pole_gap_m, truth.pole_gap_m);
+  EXPECT_EQ(truth_back.coil_force_n, truth.coil_force_n);
+  EXPECT_EQ(truth_back.disturbance.torque_beta_nm, 0.03);
+  EXPECT_EQ(truth_back.disturbance.pole_load_n, truth.disturbance.pole_load_n);
+  EXPECT_EQ(got.run_id, 7u);
+  EXPECT_EQ(got.step, stamp.step);
+  EXPECT_EQ(got.sim_time_ns, stamp.sim_time_ns);
+  // 4-byte encapsulation, then the stamp (4 + pad 4 + 8 + 8) and 6 + 12 + 3 + 4 doubles.
+  EXPECT_EQ(bytes.size(), 4u + 24u + 8u * 25u);
+  EXPECT_EQ(bytes[1], 1);  // CDR_LE encapsulation
+
+  GapReadings gaps;
+  gaps.gap_m = {0.027, 0.028, 0.029, 0.030};
+  gaps.status = {0, 1, 2, 4};
+  const GapReadings gaps_back = round_trip(gaps, stamp, got, bytes);
+  EXPECT_EQ(gaps_back.gap_m, gaps.gap_m);
+  EXPECT_EQ(gaps_back.status, gaps.status);
+
+  CoilVoltages command;
+  command.voltage_v = {1.5, -2.5, 24, -24};
+  EXPECT_EQ(round_trip(command, stamp, got, bytes).voltage_v, command.voltage_v);
+
+  CoilCurrents currents;
+  currents.current_a = {0.1, 0.2, 0.3, 0.4};
+  currents.voltage_v = {1, 2, 3, 4};
+  currents.status = {1, 2, 3, 0};
+  const CoilCurrents currents_back = round_trip(currents, stamp, got, bytes);
+  EXPECT_EQ(currents_back.current_a, currents.current_a);
+  EXPECT_EQ(currents_back.voltage_v, currents.voltage_v);
+  EXPECT_EQ(currents_back.status, currents.status);
+}
+
+TEST(SignalCodec, SameValueSameBytes) {
+  std::vector<std::uint8_t> a;
+  std::vector<std::uint8_t> b;
+  Stamp got;
+  CoilVoltages command;
+  command.voltage_v = {1, 2, 3, 4};
+  round_trip(command, {1, 5, 500}, got, a);
+  round_trip(command, {1, 5, 500}, got, b);
+  EXPECT_EQ(a, b);
+  round_trip(command, {1, 6, 600}, got, b);
+  EXPECT_NE(a, b);
+}
+
+TEST(CommandLine, ParsesOptionsFlagsAndPositionals) {
+  const char* argv[] = {"prog", "--scenario", "a.pbtxt", "--fused", "--run-id=12", "pos",
+                        "--skip", "x", "--skip", "y"};
+  const CommandLine args(10, const_cast<char**>(argv), {"scenario", "run-id"}, {"fused"}, {"skip"});
+  EXPECT_EQ(args.required("scenario"), "a.pbtxt");
+  EXPECT_TRUE(args.flag("fused"));
+  EXPECT_EQ(args.integer("run-id"), 12);
+  EXPECT_EQ(args.positional(), std::vector<std::string>{"pos"});
+  EXPECT_EQ(args.values("skip"), (std::vector<std::string>{"x", "y"}));
+  EXPECT_THROW(args.required("missing"), UsageError);
+}
+
+TEST(CommandLine, RejectsWhatItDoesNotKnow) {
+  const char* unknown[] = {"prog", "--nope"};
+  EXPECT_THROW(CommandLine(2, const_cast<char**>(unknown), {}, {}), UsageError);
+  const char* no_value[] = {"prog", "--scenario"};
+  EXPECT_THROW(CommandLine(2, const_cast<char**>(no_value), {"scenario"}, {}), UsageError);
+  const char* twice[] = {"prog", "--domain", "1", "--domain", "2"};
+  EXPECT_THROW(CommandLine(5, const_cast<char**>(twice), {"domain"}, {}), UsageError);
+  const char* not_int[] = {"prog", "--domain", "x1"};
+  const CommandLine args(3, const_cast<char**>(not_int), {"domain"}, {});
+  EXPECT_THROW(args.integer("domain"), UsageError);
+}
+
+}  // namespace
+}  // namespace maglev::runtime
