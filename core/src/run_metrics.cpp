@@ -13,12 +13,14 @@ TransientMetrics analyze_transient(std::span<const double> time_s, std::span<con
   m.final_value = x.back();
   double sum_sq = 0.0;
   double max_abs_from_final = 0.0;
+  std::size_t peak_index = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double deviation = x[i] - m.reference;
     sum_sq += deviation * deviation;
     if (std::abs(deviation) > std::abs(m.peak_deviation)) {
       m.peak_deviation = deviation;
       m.peak_time_s = time_s[i];
+      peak_index = i;
     }
     max_abs_from_final = std::max(max_abs_from_final, std::abs(x[i] - m.final_value));
   }
@@ -43,12 +45,14 @@ TransientMetrics analyze_transient(std::span<const double> time_s, std::span<con
     // Still moving in the last tenth of the run: the "final" value is only a snapshot.
     m.settled = static_cast<double>(last_out) < 0.9 * static_cast<double>(x.size() - 1);
   }
-  // Overshoot: the largest swing past the final value on the side opposite to the peak.
+  // Overshoot: after the peak, the largest swing past the final value on the other side (for
+  // a step response this is the classic overshoot; for a disturbance, the rebound).
   const double peak_from_final = (m.reference + m.peak_deviation) - m.final_value;
   if (std::abs(peak_from_final) > 0.0) {
     const double sign = peak_from_final > 0.0 ? 1.0 : -1.0;
     double swing = 0.0;
-    for (const double value : x) swing = std::max(swing, -sign * (value - m.final_value));
+    for (std::size_t i = peak_index; i < x.size(); ++i)
+      swing = std::max(swing, -sign * (x[i] - m.final_value));
     m.overshoot_pct = 100.0 * swing / std::abs(peak_from_final);
   }
   return m;

@@ -20,7 +20,7 @@ struct TransientMetrics {
   double final_value = 0.0;
   double peak_deviation = 0.0;   // max |x − reference|, signed as the excursion
   double peak_time_s = 0.0;
-  double overshoot_pct = 0.0;    // swing past the final value, opposite to the peak, % of peak
+  double overshoot_pct = 0.0;    // after the peak, swing past the final value, % of |peak − final|
   double rms_deviation = 0.0;    // RMS of x − reference
   // 2 % settling: the band is 2 % of max |x − final|. The transient runs from the first to the
   // last sample outside the band; settling_time_s is its length, settled_at_s its end.
