@@ -23,3 +23,23 @@ if(TARGET unit_scenario)
   target_compile_definitions(unit_scenario PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 maglev_unit_test(unit_runtime runtime LIBS maglev_runtime)
+
+# Integration tests: real processes and DDS participants, started from build/bin.
+add_library(maglev_test_process STATIC integration/process_runner.cpp)
+target_include_directories(maglev_test_process PUBLIC integration)
+target_link_libraries(maglev_test_process PUBLIC maglev_launcher nlohmann_json::nlohmann_json)
+target_compile_definitions(maglev_test_process PRIVATE MAGLEV_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+maglev_warnings(maglev_test_process)
+
+function(maglev_integration_test name source)
+  add_executable(${name} ${source})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(${name} PRIVATE maglev_test_process GTest::gtest GTest::gtest_main)
+  maglev_warnings(${name})
+  # One CTest entry per test case, so cases can run in parallel and fail one by one.
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS integration TIMEOUT 300)
+endfunction()
+include(GoogleTest)
+maglev_integration_test(integration_lockstep integration/lockstep_test.cpp)

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -144,7 +145,9 @@ Outcome supervise(const std::vector<Command>& commands, const std::filesystem::p
     progress.print_line("[" + child.name() + "] " + line);
   };
 
-  const launcher::ChildProcess* first_failure = nullptr;
+  std::vector<const launcher::ChildProcess*> exit_order;
+  std::set<const launcher::ChildProcess*> stopped_by_launcher;
+  bool stopping = false;
   std::optional<SteadyClock::time_point> stop_deadline;
   bool interrupted = false;
   char buffer[65536];
@@ -173,15 +176,22 @@ Outcome supervise(const std::vector<Command>& commands, const std::filesystem::p
       for (auto& child : children) {
         if (child->pid() != pid) continue;
         child->set_exited(status);
+        exit_order.push_back(child.get());
         const bool abnormal = child->term_signal() != 0 || child->exit_code() != 0;
-        if (abnormal && first_failure == nullptr && !interrupted) {
-          first_failure = child.get();
-          // A participant that reported its failure lets the clock abort the others and name
-          // it; one that died silently is named here, and the rest are stopped now.
-          if (child->name() != "clock" && child->exit_code() != ExitCode::kExitFailed) {
-            for (auto& other : children) other->send_signal(SIGTERM);
+        if (abnormal && !stopping && !interrupted) {
+          // A participant that reported its failure lets the clock abort the others; one that
+          // died silently (a signal, an odd exit) is named here, and the rest are stopped now.
+          const bool reported = child->exit_code() == ExitCode::kExitFailed ||
+                                child->exit_code() == ExitCode::kExitAborted;
+          if (child->name() != "clock" && !reported) {
+            stopping = true;
+            for (auto& other : children)
+              if (other->running()) {
+                other->send_signal(SIGTERM);
+                stopped_by_launcher.insert(other.get());
+              }
           }
-          stop_deadline = SteadyClock::now() + std::chrono::seconds(5);
+          if (!stop_deadline) stop_deadline = SteadyClock::now() + std::chrono::seconds(5);
         }
       }
     }
@@ -189,7 +199,10 @@ Outcome supervise(const std::vector<Command>& commands, const std::filesystem::p
       interrupted = true;
       progress.print_line("maglev-run: stopping every process (signal " +
                           std::to_string(runtime::stop_signal()) + ")");
-      for (auto& child : children) child->send_signal(SIGINT);
+      for (auto& child : children) {
+        child->send_signal(SIGINT);
+        stopped_by_launcher.insert(child.get());
+      }
       stop_deadline = SteadyClock::now() + std::chrono::seconds(5);
     }
     if (stop_deadline && SteadyClock::now() > *stop_deadline) {
@@ -197,6 +210,7 @@ Outcome supervise(const std::vector<Command>& commands, const std::filesystem::p
         if (child->running()) {
           progress.print_line("maglev-run: " + child->name() + " did not stop; killing it");
           child->send_signal(SIGKILL);
+          stopped_by_launcher.insert(child.get());
         }
       stop_deadline.reset();
     }
@@ -206,29 +220,44 @@ Outcome supervise(const std::vector<Command>& commands, const std::filesystem::p
   Outcome outcome;
   const auto result = read_json(result_file);
   if (interrupted) return {ExitCode::kExitInterrupted, "interrupted"};
+  const auto abnormal = [](const launcher::ChildProcess* c) {
+    return c->term_signal() != 0 || c->exit_code() != 0;
+  };
+  // The culprit: the first participant that failed on its own (not aborted by the clock, not
+  // stopped by us), else the clock, else whoever exited abnormally first.
+  const launcher::ChildProcess* first_failure = nullptr;
+  for (const auto* c : exit_order)
+    if (!first_failure && c->name() != "clock" && abnormal(c) &&
+        c->exit_code() != ExitCode::kExitAborted && stopped_by_launcher.count(c) == 0)
+      first_failure = c;
+  for (const auto* c : exit_order)
+    if (!first_failure && c->name() == "clock" && abnormal(c)) first_failure = c;
+  for (const auto* c : exit_order)
+    if (!first_failure && abnormal(c)) first_failure = c;
   if (first_failure == nullptr) {
     if (!result || result->value("status", "") != "ok")
       return {ExitCode::kExitFailed, "the clock ended without a result"};
     return outcome;
   }
-  // Name the process that failed first, with the clock's account of why when it has one.
-  std::string message;
-  if (result && result->contains("message")) message = (*result)["message"].get<std::string>();
-  const std::string failed = result && result->contains("failed_participant")
-                                 ? (*result)["failed_participant"].get<std::string>()
-                                 : first_failure->name();
-  const launcher::ChildProcess* failed_child = first_failure;
-  for (const auto& child : children)
-    if (child->name() == failed) failed_child = child.get();
-  if (failed_child->name() == "clock") {
+  // Name the process that failed first. The clock's account says why when it is about the
+  // same process (a participant that reported its error), or when the clock ended the run.
+  std::string clock_message;
+  std::string clock_names;
+  if (result && result->contains("message")) clock_message = (*result)["message"].get<std::string>();
+  if (result && result->contains("failed_participant"))
+    clock_names = (*result)["failed_participant"].get<std::string>();
+  if (first_failure->name() == "clock") {
     outcome.exit_code = first_failure->exit_code() == ExitCode::kExitTimeout ? ExitCode::kExitTimeout
                                                                               : ExitCode::kExitFailed;
-    outcome.message = "the clock ended the run (" + failed_child->describe_exit() + ")" +
-                      (message.empty() ? "" : ": " + message);
+    outcome.message = "the clock ended the run (" + first_failure->describe_exit() + ")" +
+                      (clock_message.empty() ? "" : ": " + clock_message);
   } else {
     outcome.exit_code = ExitCode::kExitFailed;
-    outcome.message = "process '" + failed_child->name() + "' failed (" +
-                      failed_child->describe_exit() + ")" + (message.empty() ? "" : ": " + message);
+    outcome.message = "process '" + first_failure->name() + "' failed (" +
+                      first_failure->describe_exit() + ")" +
+                      (clock_names == first_failure->name() && !clock_message.empty()
+                           ? ": " + clock_message
+                           : "");
   }
   return outcome;
 }
@@ -300,6 +329,7 @@ int run(int argc, char** argv) {
     clock.argv.insert(clock.argv.end(), {"--machine-progress", "--result-json", result_file.string(),
                                          "--progress-interval", fmt::format("{}", progress_interval)});
     commands.insert(commands.begin(), clock);
+    setenv(runtime::kLauncherPidVariable, std::to_string(getpid()).c_str(), 1);
     spdlog::info("running '{}': {} processes, {} steps of {} ns, domain {}, run {}",
                  loaded.scenario.name(), commands.size(), loaded.plan.total_steps,
                  loaded.plan.base_step_ns, settings.domain_id, settings.run_id);

@@ -22,7 +22,12 @@
     </participant>
 
     <!-- Lockstep data: reliable and volatile. Depth bounds how far a writer may run ahead of
-         its slowest reader; the clock's window (<= 128 steps) keeps every run well inside it. -->
+         its slowest reader; the clock's window (<= 128 steps) keeps every run well inside it.
+         Data-sharing is OFF on purpose: in Fast DDS 2.9.1 a data-sharing reader can spin
+         forever in DataSharingListener::process_new_data and hang its own teardown
+         (eProsima/Fast-DDS PR #6490, fixed upstream in 2026, not in Debian's 2.9.1); we met
+         it as processes that never exit. Samples go over the shared-memory transport instead
+         (≈ 15 µs more per round trip, docs/benchmarks.md). -->
     <data_writer profile_name="maglev_data_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>512</depth></historyQos>
@@ -34,7 +39,7 @@
         </reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <!-- Fast DDS's 3 s default heartbeat delays late joiners (and every status that missed
            a reader) by seconds; 50 ms keeps start-up and repair quick. -->
@@ -49,7 +54,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 

@@ -292,6 +292,13 @@ int ParticipantHost::Impl::run() {
       spdlog::debug("{}: waiting for {}", options_.name, missing);
     }
     if (stop_requested()) return kExitInterrupted;
+    {
+      const std::lock_guard lock(mutex_);
+      if (aborted_) {
+        spdlog::warn("{}: run aborted before the start: {}", options_.name, abort_reason_);
+        return kExitAborted;
+      }
+    }
     if (seconds_since(started) > options_.ready_timeout_s + 10.0) {
       spdlog::error("{}: gave up after {:.0f} s waiting for {}", options_.name,
                     seconds_since(started), missing);

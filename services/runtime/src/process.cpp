@@ -2,7 +2,10 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <sys/prctl.h>
 #include <unistd.h>
+
+#include <string>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -32,6 +35,12 @@ void install_stop_signals() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // Started by maglev-run: if the launcher dies (even by SIGKILL), stop too rather than
+  // linger as an orphan holding DDS resources.
+  if (const char* launcher = std::getenv(kLauncherPidVariable); launcher != nullptr) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (std::to_string(getppid()) != launcher) g_stop_signal.store(SIGTERM);
+  }
 }
 
 bool stop_requested() { return g_stop_signal.load() != 0; }

@@ -10,6 +10,9 @@ namespace maglev::runtime {
 // spdlog to stderr, "[HH:MM:SS.mmm] [level] message"; level from --log-level or MAGLEV_LOG.
 void setup_logging(const std::string& level);
 
+// Set by maglev-run for its children (its pid).
+inline constexpr const char* kLauncherPidVariable = "MAGLEV_LAUNCHER_PID";
+
 // SIGINT/SIGTERM set the flag (and are otherwise ignored) so the process can shut down
 // cleanly: the DDS entities are torn down and the exit code says what happened.
 void install_stop_signals();

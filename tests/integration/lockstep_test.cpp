@@ -1,0 +1,208 @@
+// End-to-end tests of the lockstep backbone: real processes, real DDS participants.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <fstream>
+#include <sstream>
+
+#include "process_runner.hpp"
+
+namespace maglev::testing {
+namespace {
+
+using std::chrono::seconds;
+
+std::filesystem::path scenario(const std::string& name) { return source_dir() / "scenarios" / name; }
+
+std::vector<std::string> run_argv(const std::filesystem::path& file, int domain,
+                                  std::vector<std::string> extra = {}) {
+  std::vector<std::string> argv = {(bin_dir() / "maglev-run").string(), file.string(), "--domain",
+                                   std::to_string(domain)};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+// Every process whose command line contains all of `needles` (argv words).
+std::vector<int> find_processes(const std::vector<std::string>& needles) {
+  std::vector<int> pids;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(in)), {});
+    std::vector<std::string> words;
+    std::stringstream split(cmdline);
+    for (std::string word; std::getline(split, word, '\0');) words.push_back(word);
+    bool all = !words.empty();
+    for (const auto& needle : needles)
+      all = all && std::find(words.begin(), words.end(), needle) != words.end();
+    if (all) pids.push_back(std::stoi(name));
+  }
+  return pids;
+}
+
+std::string short_damped(const TempDir& dir, const std::string& duration = "0.3") {
+  return dir.write("damped.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", duration}})).string();
+}
+
+TEST(Lockstep, DistributedRunCompletesWithTheExpectedSteps) {
+  TempDir dir;
+  const auto file = short_damped(dir);
+  const auto summary = dir.path("summary.json");
+  const auto r = run_command(run_argv(file, test_domain(0), {"--summary-json", summary.string()}), seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = read_json(summary);
+  EXPECT_EQ(s["steps"], 3000);
+  EXPECT_NEAR(s["sim_time_s"].get<double>(), 0.3, 1e-12);
+  EXPECT_GT(s["steps_per_s"].get<double>(), 0.0);
+  EXPECT_EQ(s["digest"].get<std::string>().size(), 16u);
+  // Multi-rate: plant and amplifier every 0.1 ms step, sensors and controller every 1 ms.
+  EXPECT_EQ(s["participants"]["plant"]["samples"], 3000);
+  EXPECT_EQ(s["participants"]["amplifier"]["samples"], 3000);
+  EXPECT_EQ(s["participants"]["sensors"]["samples"], 300);
+  EXPECT_EQ(s["participants"]["controller"]["samples"], 300);
+  EXPECT_TRUE(s["metrics"].contains("bogie"));
+  EXPECT_TRUE(s["metrics"].contains("coils"));
+  EXPECT_NE(r.out.find("digest " + s["digest"].get<std::string>()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("settling"), std::string::npos) << r.out;
+}
+
+TEST(Lockstep, SameScenarioSameDigestWhateverTheLoad) {
+  TempDir dir;
+  const auto file = short_damped(dir);
+  const auto quiet = run_command(run_argv(file, test_domain(1), {"--summary-json", dir.path("a.json").string()}), seconds(60));
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  // Again with both cores saturated by busy loops: scheduling changes, samples must not.
+  const auto loaded = run_command(
+      {"/bin/sh", "-c",
+       "(while :; do :; done) & a=$!; (while :; do :; done) & b=$!; \"$0\" \"$@\"; rc=$?; "
+       "kill $a $b; exit $rc",
+       run_argv(file, test_domain(2))[0], file, "--domain", std::to_string(test_domain(2)),
+       "--summary-json", dir.path("b.json").string()},
+      seconds(120));
+  ASSERT_EQ(loaded.exit_code, 0) << loaded.err;
+  const auto a = read_json(dir.path("a.json"));
+  const auto b = read_json(dir.path("b.json"));
+  EXPECT_EQ(a["digest"], b["digest"]);
+  EXPECT_EQ(a["participants"], b["participants"]);
+  // The digest does see a change: another seed gives other sensor noise.
+  const auto reseeded = dir.write(
+      "reseeded.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "0.3"}, {"seed", "2"}}));
+  const auto other = run_command(run_argv(reseeded, test_domain(3), {"--fused", "--summary-json", dir.path("c.json").string()}), seconds(60));
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_NE(read_json(dir.path("c.json"))["digest"], a["digest"]);
+}
+
+TEST(Lockstep, FusedRunEqualsDistributedRun) {
+  TempDir dir;
+  for (const char* name : {"bogie_damped.pbtxt", "bogie_passive.pbtxt", "bogie_step2.pbtxt"}) {
+    const auto file = dir.write(name, scenario_variant(scenario(name), {{"duration_s", "1.2"}}));
+    const auto distributed = run_command(run_argv(file, test_domain(4), {"--summary-json", dir.path("d.json").string()}), seconds(90));
+    ASSERT_EQ(distributed.exit_code, 0) << name << distributed.err;
+    const auto fused = run_command(run_argv(file, test_domain(4), {"--fused", "--summary-json", dir.path("f.json").string()}), seconds(60));
+    ASSERT_EQ(fused.exit_code, 0) << name << fused.err;
+    const auto d = read_json(dir.path("d.json"));
+    const auto f = read_json(dir.path("f.json"));
+    EXPECT_EQ(d["digest"], f["digest"]) << name;
+    EXPECT_EQ(d["participants"], f["participants"]) << name;
+    EXPECT_EQ(d["metrics"], f["metrics"]) << name;
+    EXPECT_EQ(f["mode"], "fused");
+  }
+}
+
+TEST(Lockstep, BadScenarioFailsBeforeAnyProcessStarts) {
+  TempDir dir;
+  const auto bad = dir.write("bad.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"force_per_amp_n_per_a", "-40"}}));
+  const auto r = run_command(run_argv(bad, test_domain(5)), seconds(30));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("bad.pbtxt:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bogie_plant.coils.force_per_amp_n_per_a"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("got -40"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[plant]"), std::string::npos) << "a process was started:\n" << r.err;
+  EXPECT_EQ(r.err.find("[clock]"), std::string::npos) << r.err;
+}
+
+TEST(Lockstep, AParticipantThatNeverStartsIsNamed) {
+  TempDir dir;
+  const auto file = short_damped(dir);
+  const auto r = run_command(run_argv(file, test_domain(6), {"--skip", "sensors", "--ready-timeout", "2"}), seconds(60));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("never started: sensors"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("never started: plant"), std::string::npos) << r.err;
+}
+
+TEST(Lockstep, AParticipantThatDiesIsNamed) {
+  TempDir dir;
+  const auto file = short_damped(dir, "60");
+  const int domain = test_domain(7);
+  bool killed = false;
+  const auto r = run_command(run_argv(file, domain), seconds(60), [&](int, double elapsed) {
+    if (killed || elapsed < 2.0) return;
+    const auto pids = find_processes({"--participant", "controller", std::to_string(domain)});
+    if (pids.empty()) return;
+    kill(pids.front(), SIGKILL);
+    killed = true;
+  });
+  ASSERT_TRUE(killed);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("process 'controller' failed (killed by signal 9"), std::string::npos) << r.err;
+  EXPECT_TRUE(find_processes({std::to_string(domain), "--qos"}).empty()) << "processes left behind";
+}
+
+TEST(Lockstep, AModelErrorStopsTheRunAndIsNamed) {
+  TempDir dir;
+  // 20 kN down for 0.1 s drives the bogie onto the rail.
+  const auto file = dir.write("crash.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"),
+                                                              {{"duration_s", "1.3"}, {"amplitude", "-20000.0"}}));
+  const auto r = run_command(run_argv(file, test_domain(8)), seconds(60));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("process 'plant' failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("touched the rail"), std::string::npos) << r.err;
+}
+
+TEST(Lockstep, InterruptStopsEveryProcessCleanly) {
+  TempDir dir;
+  const auto file = short_damped(dir, "60");
+  const int domain = test_domain(9);
+  bool interrupted = false;
+  double interrupted_at = 0;
+  const auto r = run_command(run_argv(file, domain), seconds(60), [&](int pid, double elapsed) {
+    if (!interrupted && elapsed > 2.5) {
+      kill(pid, SIGINT);
+      interrupted = true;
+      interrupted_at = elapsed;
+    }
+  });
+  ASSERT_TRUE(interrupted);
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_EQ(r.err.find("did not stop; killing it"), std::string::npos) << r.err;
+  EXPECT_TRUE(find_processes({std::to_string(domain), "--qos"}).empty()) << "processes left behind";
+}
+
+TEST(Lockstep, PrintedCommandsRunTheScenarioByHand) {
+  TempDir dir;
+  const auto file = short_damped(dir);
+  const int domain = test_domain(10);
+  const auto printed = run_command(run_argv(file, domain, {"--print-commands"}), seconds(30));
+  ASSERT_EQ(printed.exit_code, 0) << printed.err;
+  std::vector<std::string> lines;
+  std::stringstream split(printed.out);
+  for (std::string line; std::getline(split, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u) << printed.out;  // four participants and the clock
+  EXPECT_NE(lines.back().find("maglev-clock"), std::string::npos);
+  // Start them all as a user would, from a shell, and wait for the clock.
+  std::string script;
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) script += lines[i] + " & ";
+  script += lines.back() + " --result-json " + dir.path("result.json").string() + "; rc=$?; wait; exit $rc";
+  const auto r = run_command({"/bin/sh", "-c", script}, seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto result = read_json(dir.path("result.json"));
+  EXPECT_EQ(result["status"], "ok");
+  const auto fused = run_command(run_argv(file, domain, {"--fused", "--summary-json", dir.path("f.json").string()}), seconds(60));
+  ASSERT_EQ(fused.exit_code, 0);
+  EXPECT_EQ(result["digest"], read_json(dir.path("f.json"))["digest"]);
+}
+
+}  // namespace
+}  // namespace maglev::testing

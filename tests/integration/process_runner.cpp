@@ -1,0 +1,106 @@
+#include "process_runner.hpp"
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "maglev/launcher/child_process.hpp"
+
+namespace maglev::testing {
+
+std::filesystem::path bin_dir() { return MAGLEV_BIN_DIR; }
+std::filesystem::path source_dir() { return MAGLEV_SOURCE_DIR; }
+
+std::string scenario_variant(const std::filesystem::path& base,
+                             const std::vector<std::pair<std::string, std::string>>& replacements) {
+  std::ifstream in(base);
+  if (!in) throw std::runtime_error("cannot read " + base.string());
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  for (const auto& [field, value] : replacements) {
+    const auto at = text.find(field + ":");
+    if (at == std::string::npos) throw std::runtime_error(base.string() + " has no " + field);
+    // Replace the value token only: it ends at a blank, a comment or a closing brace.
+    const auto value_start = text.find_first_not_of(" \t", at + field.size() + 1);
+    const auto value_end = text.find_first_of(" \t\n#}", value_start);
+    text.replace(value_start, value_end - value_start, value);
+  }
+  return text;
+}
+
+TempDir::TempDir() {
+  std::random_device random;
+  dir_ = std::filesystem::temp_directory_path() /
+         ("maglev-test-" + std::to_string(getpid()) + "-" + std::to_string(random()));
+  std::filesystem::create_directories(dir_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(dir_, ignored);
+}
+
+std::filesystem::path TempDir::write(const std::string& name, const std::string& text) const {
+  const auto file = dir_ / name;
+  std::ofstream(file) << text;
+  return file;
+}
+
+CommandResult run_command(const std::vector<std::string>& argv, std::chrono::seconds timeout,
+                          const std::function<void(int, double)>& while_running) {
+  launcher::ChildProcess child("test", argv);
+  CommandResult result;
+  const auto started = std::chrono::steady_clock::now();
+  char buffer[65536];
+  int status = 0;
+  bool exited = false;
+  while (!exited || child.stdout_fd() >= 0 || child.stderr_fd() >= 0) {
+    std::vector<pollfd> fds;
+    if (child.stdout_fd() >= 0) fds.push_back({child.stdout_fd(), POLLIN, 0});
+    if (child.stderr_fd() >= 0) fds.push_back({child.stderr_fd(), POLLIN, 0});
+    if (!fds.empty()) poll(fds.data(), fds.size(), 50);
+    for (const auto& p : fds) {
+      if ((p.revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
+      const ssize_t n = read(p.fd, buffer, sizeof buffer);
+      const bool is_out = p.fd == child.stdout_fd();
+      if (n > 0) {
+        (is_out ? result.out : result.err).append(buffer, static_cast<std::size_t>(n));
+      } else if (is_out) {
+        child.close_stdout();
+      } else {
+        child.close_stderr();
+      }
+    }
+    if (!exited && waitpid(child.pid(), &status, WNOHANG) == child.pid()) {
+      child.set_exited(status);
+      exited = true;
+    }
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (!exited && while_running) while_running(child.pid(), elapsed);
+    if (!exited && elapsed > static_cast<double>(timeout.count())) {
+      result.timed_out = true;
+      child.send_signal(SIGKILL);
+    }
+    if (fds.empty() && !exited) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  result.exit_code = child.exit_code();
+  result.term_signal = child.term_signal();
+  return result;
+}
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("no JSON file at " + path.string());
+  return nlohmann::json::parse(in);
+}
+
+int test_domain(int offset) { return 100 + static_cast<int>(getpid() % 100) + offset; }
+
+}  // namespace maglev::testing

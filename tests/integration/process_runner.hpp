@@ -1,0 +1,52 @@
+#pragma once
+// Runs real maglev executables for the integration tests: scenario variants in temp files,
+// commands with a timeout, their output captured, and the summary JSON they write.
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace maglev::testing {
+
+struct CommandResult {
+  int exit_code = -1;      // -1 when killed by a signal
+  int term_signal = 0;
+  bool timed_out = false;
+  std::string out;
+  std::string err;
+};
+
+std::filesystem::path bin_dir();
+std::filesystem::path source_dir();
+
+// A scenario file's text, with `field: value` replaced for each pair (first occurrence).
+std::string scenario_variant(const std::filesystem::path& base,
+                             const std::vector<std::pair<std::string, std::string>>& replacements);
+
+// A file in a per-test temp directory that is removed with the object.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  std::filesystem::path write(const std::string& name, const std::string& text) const;
+  std::filesystem::path path(const std::string& name) const { return dir_ / name; }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+// Runs argv; `while_running` (if set) is called every 50 ms with the child's pid and the
+// elapsed time, and may signal it.
+CommandResult run_command(const std::vector<std::string>& argv, std::chrono::seconds timeout,
+                          const std::function<void(int pid, double elapsed_s)>& while_running = {});
+
+nlohmann::json read_json(const std::filesystem::path& path);
+
+// A DDS domain id for this test process, so tests that run in parallel never meet.
+int test_domain(int offset = 0);
+
+}  // namespace maglev::testing
