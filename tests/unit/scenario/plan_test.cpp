@@ -276,8 +276,9 @@ TEST(ModelConfigs, ControllerSetpointNanWhenUnset) {
   EXPECT_TRUE(std::isnan(params.setpoint_z_m));
   EXPECT_DOUBLE_EQ(params.z.kd, 2000.0);
   EXPECT_DOUBLE_EQ(params.z.kp, 0.0);
-  EXPECT_DOUBLE_EQ(params.alpha.kd, 300.0);
-  EXPECT_DOUBLE_EQ(params.beta.kd, 150.0);
+  EXPECT_DOUBLE_EQ(params.alpha.kd, 0.0);
+  EXPECT_DOUBLE_EQ(params.z.derivative_filter_s, 0.002);
+  EXPECT_DOUBLE_EQ(params.beta.kd, 0.0);
 
   BogieController with_setpoint;
   with_setpoint.set_setpoint_z_m(0.027);
@@ -380,7 +381,7 @@ TEST(ToNs, RoundsToNearestNanosecond) {
 TEST(Lockstep, DefaultsWhenAbsent) {
   const LoadedScenario loaded = load_shipped("bogie_step1.pbtxt");  // no lockstep block
   const LockstepSettings lockstep = effective_lockstep(loaded.scenario);
-  EXPECT_EQ(lockstep.window_steps, 16u);
+  EXPECT_EQ(lockstep.window_steps, 64u);
   EXPECT_DOUBLE_EQ(lockstep.ready_timeout_s, 30.0);
   EXPECT_DOUBLE_EQ(lockstep.stall_timeout_s, 10.0);
   EXPECT_EQ(lockstep.stall_timeout_ns(), 10'000'000'000);

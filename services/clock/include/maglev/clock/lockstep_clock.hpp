@@ -22,7 +22,7 @@ struct ClockOptions {
   std::vector<std::string> participants;  // every name the scenario lists
   std::int64_t base_step_ns = 0;
   std::int64_t final_step = 0;
-  std::uint32_t window_steps = 16;
+  std::uint32_t window_steps = 64;
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
   double progress_interval_s = 1.0;

@@ -22,7 +22,7 @@ struct HostOptions {
   std::filesystem::path qos_file;
   StepEngineConfig engine;
   std::vector<std::size_t> expected_readers;  // per output port: consumers named by the scenario
-  std::uint32_t window_steps = 16;            // the clock's window; progress is reported twice per window
+  std::uint32_t window_steps = 64;            // the clock's window; progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
 };

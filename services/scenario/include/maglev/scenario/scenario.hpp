@@ -32,7 +32,7 @@ LoadedScenario parse_scenario(std::string_view text, std::string file_label);
 
 // The lockstep settings with the schema defaults filled in.
 struct LockstepSettings {
-  std::uint32_t window_steps = 16;
+  std::uint32_t window_steps = 64;
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
   std::int64_t ready_timeout_ns() const;
