@@ -13,6 +13,11 @@
 #include "maglev/core/component.hpp"
 #include "maglev/core/step_engine.hpp"
 
+namespace eprosima::fastdds::dds {
+class DataWriter;
+class DataReader;
+}  // namespace eprosima::fastdds::dds
+
 namespace maglev::runtime {
 
 struct HostOptions {
@@ -36,6 +41,12 @@ enum ExitCode : int {
   kExitUsage = 4,        // bad command line or scenario
   kExitInterrupted = 130,
 };
+
+// What of `writers` (with the readers each should have) and `readers` is not matched yet.
+std::string describe_unmatched(
+    const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>>& writers,
+    const std::vector<std::size_t>& expected_readers,
+    const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>>& readers);
 
 class ParticipantHost {
  public:

@@ -1,0 +1,105 @@
+#pragma once
+// The lockstep protocol as seen by one participant: its status writer and grant reader, the
+// connection phase (STARTING until every endpoint is matched, then READY), progress reports,
+// and the end of the run (complete, abort, failure, signal). What the participant actually
+// does between grants is a LockstepTask: a hosted component, the recorder, a replay.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "maglev/runtime/dds_context.hpp"
+
+namespace maglev::runtime {
+
+enum class RunEnd { kComplete, kAborted, kFailed, kInterrupted, kTimeout };
+
+// Called by the session with its lock held, except unmatched_connections().
+class LockstepTask {
+ public:
+  virtual ~LockstepTask() = default;
+  // What is not connected yet ("readers of bogie/truth 0/1; writer of bogie/gaps"), or "".
+  virtual std::string unmatched_connections() = 0;
+  // The clock granted every step <= `step`: run what has become runnable.
+  virtual void grant_through(std::int64_t step) = 0;
+  virtual std::int64_t completed_step() const = 0;
+  virtual bool finished() const = 0;
+  virtual bool blocked_on_grant() const = 0;
+  virtual std::string waiting_for() const = 0;
+  virtual std::uint64_t digest() const { return 0; }
+  virtual std::uint64_t samples_published() const { return 0; }
+  virtual std::string summary_json() const { return {}; }
+  // The run ended (for any reason): close files, go to a safe state. Called once.
+  virtual void on_end(RunEnd /*how*/, const std::string& /*why*/) {}
+};
+
+struct SessionOptions {
+  std::string name;
+  std::uint32_t run_id = 1;
+  std::uint32_t window_steps = 64;  // progress is reported twice per window
+  double ready_timeout_s = 30.0;
+  double stall_timeout_s = 10.0;
+};
+
+// Destroy the DdsContext before the session: its entities' listener threads call into it.
+class LockstepSession {
+ public:
+  LockstepSession(DdsContext& dds, SessionOptions options, LockstepTask& task);
+  ~LockstepSession();
+  LockstepSession(const LockstepSession&) = delete;
+  LockstepSession& operator=(const LockstepSession&) = delete;
+
+  // Runs `change` under the session lock (typically from a DDS listener), then reports
+  // progress. An exception thrown by `change` fails this participant with its message.
+  template <class F>
+  void update(F&& change) {
+    const std::lock_guard lock(mutex_);
+    if (ended_locked()) return;
+    try {
+      change();
+    } catch (const std::exception& error) {
+      fail_locked(error.what());
+      return;
+    }
+    after_change_locked();
+  }
+  void fail(const std::string& message);
+  // Connect, report READY, run until the run ends; returns the process exit code.
+  int run();
+  const SessionOptions& options() const { return options_; }
+
+ private:
+  class GrantListener;
+  bool ended_locked() const { return !failure_.empty() || aborted_; }
+  void on_grant(std::int64_t through, bool complete, bool abort, const std::string& reason,
+                std::uint32_t run_id);
+  void after_change_locked();
+  void report_locked(int state, const std::string& detail);
+  void fail_locked(const std::string& message);
+  void end_locked(RunEnd how, const std::string& why);
+  void wait_for_status_delivery();
+
+  SessionOptions options_;
+  LockstepTask& task_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::string failure_;
+  std::string abort_reason_;
+  bool aborted_ = false;
+  bool run_complete_ = false;
+  bool done_reported_ = false;
+  bool end_notified_ = false;
+  std::int64_t last_reported_ = -2;
+  std::int64_t next_report_at_ = 0;
+  std::int64_t report_interval_ = 1;
+  std::int64_t last_completed_ = -1;
+  std::chrono::steady_clock::time_point last_activity_;
+  std::unique_ptr<GrantListener> grant_listener_;
+  eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* grant_reader_ = nullptr;
+};
+
+}  // namespace maglev::runtime

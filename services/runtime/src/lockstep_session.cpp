@@ -1,0 +1,231 @@
+#include "maglev/runtime/lockstep_session.hpp"
+
+#include <thread>
+
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev_commonPubSubTypes.h"
+
+namespace maglev::runtime {
+
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+class LockstepSession::GrantListener final : public DataReaderListener {
+ public:
+  explicit GrantListener(LockstepSession& session) : session_(session) {}
+  void on_data_available(DataReader* reader) override {
+    control::StepGrant grant;
+    SampleInfo info;
+    while (reader->take_next_sample(&grant, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data)
+        session_.on_grant(grant.through_step(), grant.complete(), grant.abort(), grant.reason(),
+                          grant.run_id());
+  }
+
+ private:
+  LockstepSession& session_;
+};
+
+LockstepSession::LockstepSession(DdsContext& dds, SessionOptions options, LockstepTask& task)
+    : options_(std::move(options)),
+      task_(task),
+      report_interval_(std::max<std::int64_t>(1, options_.window_steps / 2)),
+      last_activity_(Clock::now()),
+      grant_listener_(std::make_unique<GrantListener>(*this)) {
+  next_report_at_ = report_interval_ - 1;
+  status_writer_ = dds.create_writer(
+      dds.topic(kStatusTopic,
+                TypeSupport(std::make_unique<control::ParticipantStatusPubSubType>().release())),
+      kControlWriterProfile);
+  grant_reader_ = dds.create_reader(
+      dds.topic(kGrantTopic, TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
+      kControlReaderProfile, grant_listener_.get(), StatusMask::data_available());
+}
+
+// The DdsContext that owns the session's entities must be destroyed first (see the header).
+LockstepSession::~LockstepSession() = default;
+
+void LockstepSession::on_grant(std::int64_t through, bool complete, bool abort,
+                               const std::string& reason, std::uint32_t run_id) {
+  const std::lock_guard lock(mutex_);
+  if (run_id != options_.run_id) return;
+  if (abort) {
+    aborted_ = true;
+    abort_reason_ = reason;
+    changed_.notify_all();
+    return;
+  }
+  if (complete) {
+    run_complete_ = true;
+    changed_.notify_all();
+    return;
+  }
+  if (ended_locked()) return;
+  try {
+    task_.grant_through(through);
+  } catch (const std::exception& error) {
+    fail_locked(error.what());
+    return;
+  }
+  after_change_locked();
+}
+
+void LockstepSession::after_change_locked() {
+  const std::int64_t completed = task_.completed_step();
+  if (completed != last_completed_) {
+    last_completed_ = completed;
+    last_activity_ = Clock::now();
+  }
+  if (task_.finished()) {
+    if (!done_reported_) {
+      done_reported_ = true;
+      report_locked(control::DONE, "finished");
+      changed_.notify_all();
+    }
+    return;
+  }
+  // Twice per window, and whenever blocked on the grant, so the clock can always extend the
+  // window (no deadlock) while few status messages are sent.
+  if (completed > last_reported_ && (completed >= next_report_at_ || task_.blocked_on_grant())) {
+    report_locked(control::RUNNING, "");
+    next_report_at_ = completed + report_interval_;
+  }
+}
+
+void LockstepSession::report_locked(int state, const std::string& detail) {
+  control::ParticipantStatus status;
+  status.name(options_.name);
+  status.run_id(options_.run_id);
+  status.state(static_cast<control::ParticipantState>(state));
+  status.completed_step(task_.completed_step());
+  status.digest(task_.digest());
+  status.samples_published(task_.samples_published());
+  status.detail(detail);
+  if (state == control::DONE) status.summary_json(task_.summary_json());
+  last_reported_ = task_.completed_step();
+  if (!status_writer_->write(&status))
+    spdlog::error("{}: could not publish its status", options_.name);
+}
+
+void LockstepSession::fail(const std::string& message) {
+  const std::lock_guard lock(mutex_);
+  fail_locked(message);
+}
+
+void LockstepSession::fail_locked(const std::string& message) {
+  if (!failure_.empty()) return;
+  failure_ = message;
+  spdlog::error("{} failed at step {}: {}", options_.name, task_.completed_step() + 1, message);
+  report_locked(control::FAILED, message);
+  end_locked(RunEnd::kFailed, message);
+  changed_.notify_all();
+}
+
+void LockstepSession::end_locked(RunEnd how, const std::string& why) {
+  if (end_notified_) return;
+  end_notified_ = true;
+  try {
+    task_.on_end(how, why);
+  } catch (const std::exception& error) {
+    spdlog::error("{}: while ending the run: {}", options_.name, error.what());
+  }
+}
+
+void LockstepSession::wait_for_status_delivery() {
+  status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+}
+
+int LockstepSession::run() {
+  const auto started = Clock::now();
+  const auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  // Connect: every data reader and writer the scenario implies, and the clock.
+  std::string reported_missing = "?";
+  for (;;) {
+    std::string missing = task_.unmatched_connections();
+    SubscriptionMatchedStatus grant_status;
+    grant_reader_->get_subscription_matched_status(grant_status);
+    if (grant_status.current_count < 1) missing += std::string(missing.empty() ? "" : "; ") + "the clock";
+    if (missing.empty()) break;
+    {
+      const std::lock_guard lock(mutex_);
+      if (aborted_) {
+        spdlog::warn("{}: run aborted before the start: {}", options_.name, abort_reason_);
+        end_locked(RunEnd::kAborted, abort_reason_);
+        return kExitAborted;
+      }
+      if (missing != reported_missing) {
+        report_locked(control::STARTING, "waiting for " + missing);
+        reported_missing = missing;
+        spdlog::debug("{}: waiting for {}", options_.name, missing);
+      }
+    }
+    if (stop_requested()) {
+      const std::lock_guard lock(mutex_);
+      end_locked(RunEnd::kInterrupted, "stopped by signal");
+      return kExitInterrupted;
+    }
+    if (seconds_since(started) > options_.ready_timeout_s + 10.0) {
+      spdlog::error("{}: gave up after {:.0f} s waiting for {}", options_.name,
+                    seconds_since(started), missing);
+      const std::lock_guard lock(mutex_);
+      end_locked(RunEnd::kTimeout, "never connected: " + missing);
+      return kExitTimeout;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  {
+    const std::lock_guard lock(mutex_);
+    report_locked(control::READY, "");
+    last_activity_ = Clock::now();
+  }
+  spdlog::debug("{}: ready after {:.3f} s", options_.name, seconds_since(started));
+
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait_for(lock, std::chrono::milliseconds(50));
+    if (!failure_.empty()) {
+      lock.unlock();
+      wait_for_status_delivery();
+      return kExitFailed;
+    }
+    if (aborted_) {
+      spdlog::warn("{}: run aborted: {}", options_.name, abort_reason_);
+      end_locked(RunEnd::kAborted, abort_reason_);
+      return kExitAborted;
+    }
+    if (run_complete_ && task_.finished()) break;
+    if (stop_requested()) {
+      const std::string why = "stopped by signal " + std::to_string(stop_signal());
+      report_locked(control::FAILED, why);
+      end_locked(RunEnd::kInterrupted, why);
+      lock.unlock();
+      wait_for_status_delivery();
+      return kExitInterrupted;
+    }
+    const double idle_s = seconds_since(last_activity_);
+    const double limit_s = options_.stall_timeout_s + (task_.finished() ? 10.0 : 5.0);
+    if (idle_s > limit_s) {
+      const std::string waiting = task_.finished() ? "the clock to end the run" : task_.waiting_for();
+      failure_ = "no progress for " + std::to_string(static_cast<int>(idle_s)) +
+                 " s, waiting for " + waiting;
+      spdlog::error("{}: {}", options_.name, failure_);
+      report_locked(control::FAILED, failure_);
+      end_locked(RunEnd::kTimeout, failure_);
+      lock.unlock();
+      wait_for_status_delivery();
+      return kExitTimeout;
+    }
+  }
+  end_locked(RunEnd::kComplete, "");
+  return kExitOk;
+}
+
+}  // namespace maglev::runtime
