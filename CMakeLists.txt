@@ -59,6 +59,13 @@ function(maglev_library name dir)
   endif()
 endfunction()
 
+# An executable in build/bin/ from one source file, linked with the given libraries.
+function(maglev_executable name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  maglev_warnings(${name})
+endfunction()
+
 enable_testing()
 
 add_subdirectory(idl)
@@ -68,3 +75,5 @@ add_subdirectory(sensors)
 add_subdirectory(services)
 add_subdirectory(tests)
 add_subdirectory(bench)
+add_subdirectory(recorder/mcap)
+add_subdirectory(recorder/idl)

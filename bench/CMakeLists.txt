@@ -5,3 +5,4 @@ target_compile_definitions(maglev-bench-lockstep PRIVATE MAGLEV_SOURCE_DIR="${CM
 maglev_warnings(maglev-bench-lockstep)
 add_test(NAME bench_lockstep_smoke COMMAND maglev-bench-lockstep --smoke --domain 211)
 set_tests_properties(bench_lockstep_smoke PROPERTIES LABELS bench TIMEOUT 300)
+add_subdirectory(mcap)

@@ -1,7 +1,7 @@
 #pragma once
 // CRC-32/ISO-HDLC (the zlib/PNG CRC: reflected polynomial 0xEDB88320, init and final xor
 // 0xFFFFFFFF), which MCAP uses for chunk, data-section, summary and attachment checksums.
-// Table-driven slicing-by-8, ~1 byte/cycle faster than the bytewise loop.
+// Computed by zlib, the fastest of the implementations measured (see maglev-bench-mcap).
 
 #include <cstdint>
 #include <span>

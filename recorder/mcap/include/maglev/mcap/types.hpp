@@ -49,11 +49,14 @@ std::optional<Compression> parse_compression(std::string_view name);
 // (or byte) where the problem was found; what() starts with "byte <offset>: ".
 class McapError : public std::runtime_error {
  public:
-  McapError(std::uint64_t offset, const std::string& message);
+  McapError(std::uint64_t offset, const std::string& description);
   std::uint64_t offset() const noexcept { return offset_; }
+  // what() without the "byte <offset>: " prefix.
+  const std::string& description() const noexcept { return description_; }
 
  private:
   std::uint64_t offset_;
+  std::string description_;
 };
 
 using KeyValueMap = std::map<std::string, std::string>;

@@ -1,0 +1,174 @@
+#include "maglev/mcap/recovery.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <system_error>
+
+#include "byte_buffer.hpp"
+#include "data_section.hpp"
+#include "file_io.hpp"
+#include "maglev/mcap/crc32.hpp"
+#include "summary.hpp"
+
+namespace maglev::mcap {
+
+using detail::ByteBuffer;
+using detail::ChunkEvent;
+using detail::MessageIndexEntry;
+using detail::RecordRef;
+
+namespace {
+
+// Copies each record the walker vouches for into the output as soon as it is vouched for, and
+// keeps what the new summary needs.
+class RecoveringVisitor final : public detail::DataVisitor {
+ public:
+  explicit RecoveringVisitor(detail::OutputFile& out) : out_(out) {}
+
+  void write(std::span<const std::uint8_t> bytes) {
+    out_.write(bytes);
+    data_crc_ = crc32_update(data_crc_, bytes);
+    offset_ += bytes.size();
+  }
+
+  void on_schema(const SchemaInfo& schema, const RecordRef& record) override {
+    if (schema.id != 0) schemas_.insert_or_assign(schema.id, schema);
+    if (!record.in_chunk) write(record.bytes);
+  }
+  void on_channel(const ChannelInfo& channel, const RecordRef& record) override {
+    channels_.insert_or_assign(channel.id, channel);
+    if (!record.in_chunk) write(record.bytes);
+  }
+  void on_message(const MessageView& message, const RecordRef& record) override {
+    count_message(message);
+    if (record.in_chunk) {
+      auto& entries = chunk_entries_[message.channel_id];
+      if (entries.empty()) chunk_channels_.push_back(message.channel_id);
+      entries.push_back({message.log_time, record.offset});
+    } else {
+      write(record.bytes);
+    }
+  }
+  void on_chunk_begin(const ChunkEvent& chunk) override {
+    current_.message_start_time = chunk.fields->message_start_time;
+    current_.message_end_time = chunk.fields->message_end_time;
+    current_.chunk_start_offset = offset_;
+    current_.chunk_length = chunk.bytes.size();
+    current_.compression = std::string(chunk.fields->compression);
+    current_.compressed_size = chunk.fields->records.size();
+    current_.uncompressed_size = chunk.fields->uncompressed_size;
+    current_.message_index_offsets.clear();
+    write(chunk.bytes);
+  }
+  void on_chunk_end(const ChunkEvent& /*chunk*/) override {
+    // Fresh MessageIndex records: the old ones are not covered by any CRC of their own.
+    std::sort(chunk_channels_.begin(), chunk_channels_.end());
+    indexes_.clear();
+    for (const std::uint16_t channel_id : chunk_channels_) {
+      auto& entries = chunk_entries_[channel_id];
+      current_.message_index_offsets.emplace(channel_id, offset_ + indexes_.size());
+      detail::append_message_index(indexes_, channel_id, entries);
+      entries.clear();
+    }
+    chunk_channels_.clear();
+    current_.message_index_length = indexes_.size();
+    write(indexes_.span());
+    summary_.chunk_indexes.push_back(current_);
+  }
+  void on_metadata(const std::string& name, const KeyValueMap& /*values*/,
+                   const RecordRef& record) override {
+    summary_.metadata_indexes.push_back(MetadataIndex{offset_, record.bytes.size(), name});
+    write(record.bytes);
+  }
+  void on_attachment(const detail::AttachmentFields& attachment, const RecordRef& record) override {
+    summary_.attachment_indexes.push_back(AttachmentIndex{
+        offset_, record.bytes.size(), attachment.log_time, attachment.create_time,
+        attachment.data_size, std::string(attachment.name), std::string(attachment.media_type)});
+    write(record.bytes);
+  }
+  void on_extension(const RecordRef& record) override {
+    if (!record.in_chunk) write(record.bytes);
+  }
+
+  // Writes DataEnd, summary and footer; returns the output size.
+  std::uint64_t finish() {
+    summary_.statistics.schema_count = static_cast<std::uint16_t>(schemas_.size());
+    summary_.statistics.channel_count = static_cast<std::uint32_t>(channels_.size());
+    summary_.statistics.attachment_count =
+        static_cast<std::uint32_t>(summary_.attachment_indexes.size());
+    summary_.statistics.metadata_count =
+        static_cast<std::uint32_t>(summary_.metadata_indexes.size());
+    summary_.statistics.chunk_count = static_cast<std::uint32_t>(summary_.chunk_indexes.size());
+    for (auto& [id, schema] : schemas_) summary_.schemas.push_back(std::move(schema));
+    for (auto& [id, channel] : channels_) summary_.channels.push_back(std::move(channel));
+    ByteBuffer tail;
+    detail::append_data_end_and_summary(tail, offset_, data_crc_, summary_);
+    out_.write(tail.span());
+    return offset_ + tail.size();
+  }
+
+  std::uint64_t chunks() const noexcept { return summary_.chunk_indexes.size(); }
+  std::uint64_t messages() const noexcept { return summary_.statistics.message_count; }
+  std::optional<std::uint64_t> last_log_time() const {
+    if (messages() == 0) return std::nullopt;
+    return summary_.statistics.message_end_time;
+  }
+
+ private:
+  void count_message(const MessageView& message) {
+    Statistics& statistics = summary_.statistics;
+    if (statistics.message_count++ == 0) {
+      statistics.message_start_time = message.log_time;
+      statistics.message_end_time = message.log_time;
+    } else {
+      statistics.message_start_time = std::min(statistics.message_start_time, message.log_time);
+      statistics.message_end_time = std::max(statistics.message_end_time, message.log_time);
+    }
+    ++statistics.channel_message_counts[message.channel_id];
+  }
+
+  detail::OutputFile& out_;
+  std::uint64_t offset_ = 0;
+  std::uint32_t data_crc_ = 0;
+  std::map<std::uint16_t, SchemaInfo> schemas_;
+  std::map<std::uint16_t, ChannelInfo> channels_;
+  detail::SummaryContent summary_;
+  ChunkIndex current_;
+  std::map<std::uint16_t, std::vector<MessageIndexEntry>> chunk_entries_;
+  std::vector<std::uint16_t> chunk_channels_;
+  ByteBuffer indexes_;
+};
+
+}  // namespace
+
+RecoveryReport recover(const std::filesystem::path& in, const std::filesystem::path& out) {
+  std::error_code ignored;
+  if (std::filesystem::equivalent(in, out, ignored))
+    throw std::invalid_argument("recover: input and output are the same file");
+  const detail::MappedFile input(in);
+  const auto bytes = input.bytes();
+  detail::DataSectionWalker walker(bytes);
+  walker.read_header();  // no valid magic and Header: nothing to recover, throws McapError
+
+  detail::OutputFile output(out);
+  RecoveringVisitor visitor(output);
+  visitor.write(bytes.first(walker.progress().header_end));  // magic + Header, verbatim
+
+  RecoveryReport report;
+  try {
+    walker.walk(visitor);
+  } catch (const McapError& error) {
+    report.damage = ScanError{error.offset(), error.what()};
+  }
+  const detail::WalkProgress& progress = walker.progress();
+  report.input_had_data_end = progress.reached_data_end;
+  report.bytes_discarded = progress.reached_data_end ? 0 : bytes.size() - progress.valid_end;
+  report.chunks_recovered = visitor.chunks();
+  report.messages_recovered = visitor.messages();
+  report.last_log_time = visitor.last_log_time();
+  report.output_size = visitor.finish();
+  output.close();
+  return report;
+}
+
+}  // namespace maglev::mcap
