@@ -2,13 +2,15 @@
 // in one run on one machine (absolute times drift with load; the ratio is what to compare).
 //
 //   maglev-bench-lockstep [--pings N] [--duration S] [--windows 16,1] [--json FILE] [--smoke]
+//                         [--no-recorder]
 //
 // 1. DDS ping-pong between two processes, same QoS profile and a sample type of the loop's
 //    size: one-way hop latency = half the round trip (median and p99).
 // 2. The bogie loop (plant, sensors, controller, amplifier + clock: 5 processes) at a 1 ms
 //    base step, every participant every step, for each lockstep window: steps/s.
 //    Causal hops per step: plant -> sensors -> controller -> amplifier -> plant = 4.
-// 3. The same scenario fused (one process, no DDS): steps/s.
+// 3. The recorder's cost: the loop at the default window without and with the recorder.
+// 4. The same scenario fused (one process, no DDS): steps/s.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -193,7 +195,7 @@ PingResult run_ping(std::uint32_t domain, std::size_t pings) {
 
 // Runs maglev-run on a variant of the bench scenario; returns its summary JSON.
 nlohmann::json run_scenario(const std::string& text, const std::string& label, bool fused,
-                            std::uint32_t domain) {
+                            std::uint32_t domain, const std::vector<std::string>& extra = {}) {
   const auto dir = std::filesystem::temp_directory_path();
   const auto scenario = dir / fmt::format("maglev-bench-{}-{}.pbtxt", getpid(), label);
   const auto summary = dir / fmt::format("maglev-bench-{}-{}.json", getpid(), label);
@@ -202,6 +204,7 @@ nlohmann::json run_scenario(const std::string& text, const std::string& label, b
                                    scenario.string(), "--summary-json", summary.string(),
                                    "--domain", std::to_string(domain)};
   if (fused) argv.push_back("--fused");
+  argv.insert(argv.end(), extra.begin(), extra.end());
   launcher::ChildProcess run(label, argv);
   // The child's output is not needed; drain it so it never blocks on a full pipe.
   std::thread drain_out([fd = run.stdout_fd()] { char b[4096]; while (read(fd, b, sizeof b) > 0) {} });
@@ -233,7 +236,7 @@ int main(int argc, char** argv) {
   try {
     const runtime::CommandLine args(
         argc, argv, {"role", "domain", "echo-seconds", "pings", "duration", "windows", "json", "scenario"},
-        {"smoke"});
+        {"smoke", "no-recorder"});
     const auto domain = static_cast<std::uint32_t>(args.integer("domain").value_or(77));
     runtime::setup_logging("warn");
     if (args.value("role").value_or("") == "echo")
@@ -282,6 +285,25 @@ int main(int argc, char** argv) {
       report["lockstep"].push_back({{"window_steps", window}, {"steps", result["steps"]},
                                     {"steps_per_s", steps_per_s}, {"step_us", step_us},
                                     {"ratio_to_hops", ratio}, {"digest", result["digest"]}});
+    }
+    // The recorder's cost: the default window with and without it, back to back.
+    if (!args.flag("no-recorder")) {
+      const auto recording = std::filesystem::temp_directory_path() / fmt::format("maglev-bench-{}.mcap", getpid());
+      const std::string text = replace_field(timed, "window_steps", "64");
+      const auto without = run_scenario(text, "norec", false, domain + 3);
+      const auto with = run_scenario(text, "rec", false, domain + 4, {"--record", recording.string()});
+      const double a = without["steps_per_s"].get<double>();
+      const double b = with["steps_per_s"].get<double>();
+      const auto bytes = std::filesystem::file_size(recording);
+      const double messages = with["metrics"]["recording"]["messages"].get<double>();
+      std::printf("recorder, window 64: %.0f steps/s without, %.0f with = %.1f %% slower; %.0f messages, "
+                  "%.1f bytes/message on disk (zstd)   [digests %s %s]\n",
+                  a, b, 100.0 * (a - b) / a, messages, static_cast<double>(bytes) / messages,
+                  without["digest"].get<std::string>().c_str(), with["digest"].get<std::string>().c_str());
+      report["recorder"] = {{"window_steps", 64}, {"steps_per_s_without", a}, {"steps_per_s_with", b},
+                            {"cost_pct", 100.0 * (a - b) / a}, {"messages", messages},
+                            {"bytes", bytes}};
+      std::filesystem::remove(recording);
     }
     const auto fused = run_scenario(timed, "fused", true, domain + 2);
     std::printf("fused runner: %.0f steps/s (%.2f us/step)   [digest %s]\n",

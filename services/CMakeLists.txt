@@ -2,13 +2,21 @@
 maglev_library(maglev_amplifier ${CMAKE_CURRENT_SOURCE_DIR}/amplifier DEPS maglev_core)
 maglev_library(maglev_controller ${CMAKE_CURRENT_SOURCE_DIR}/controller DEPS maglev_core Eigen3::Eigen)
 # Scenario loading, validation, plan and component factory (shared by every process).
-maglev_library(maglev_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario DEPS maglev_core maglev_scenario_proto maglev_plant_bogie maglev_sensors maglev_amplifier maglev_controller)
+maglev_library(maglev_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario DEPS maglev_core maglev_scenario_proto maglev_plant_bogie maglev_sensors maglev_amplifier maglev_controller maglev_recording)
 
 # The DDS runtime: codecs (model <-> IDL), participant host, QoS, CLI, process helpers.
 set(MAGLEV_QOS_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/runtime/qos/maglev_qos.xml)
 configure_file(${MAGLEV_QOS_SOURCE} ${CMAKE_BINARY_DIR}/share/maglev/maglev_qos.xml COPYONLY)
+# The IDL text of this build, embedded for recordings' schemas (regenerated when an IDL changes).
+set(MAGLEV_EMBEDDED_IDL ${CMAKE_BINARY_DIR}/generated/embedded_idl.cpp)
+add_custom_command(OUTPUT ${MAGLEV_EMBEDDED_IDL}
+  COMMAND ${CMAKE_COMMAND} "-DFILES=${MAGLEV_IDL_FILES}" -DOUTPUT=${MAGLEV_EMBEDDED_IDL}
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_idl.cmake
+  DEPENDS ${MAGLEV_IDL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_idl.cmake
+  COMMENT "Embedding the IDL files" VERBATIM)
 maglev_library(maglev_runtime ${CMAKE_CURRENT_SOURCE_DIR}/runtime
   DEPS maglev_core maglev_idl spdlog::spdlog fastrtps fastcdr Threads::Threads)
+target_sources(maglev_runtime PRIVATE ${MAGLEV_EMBEDDED_IDL})
 target_compile_definitions(maglev_runtime PRIVATE
   MAGLEV_SOURCE_QOS_FILE="${MAGLEV_QOS_SOURCE}" MAGLEV_VERSION="${MAGLEV_GIT_DESCRIBE}")
 
@@ -17,14 +25,9 @@ maglev_library(maglev_participant ${CMAKE_CURRENT_SOURCE_DIR}/participant
   DEPS maglev_runtime maglev_scenario)
 maglev_library(maglev_clock ${CMAKE_CURRENT_SOURCE_DIR}/clock DEPS maglev_runtime)
 maglev_library(maglev_launcher ${CMAKE_CURRENT_SOURCE_DIR}/launcher
-  DEPS maglev_runtime maglev_scenario fmt::fmt)
+  DEPS maglev_runtime maglev_scenario maglev_participant maglev_recording fmt::fmt)
 
 # Executables (build/bin/).
-function(maglev_executable name source)
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE ${ARGN})
-  maglev_warnings(${name})
-endfunction()
 maglev_executable(maglev-plant ${CMAKE_SOURCE_DIR}/plant/app/main.cpp maglev_participant)
 maglev_executable(maglev-sensors ${CMAKE_SOURCE_DIR}/sensors/app/main.cpp maglev_participant)
 maglev_executable(maglev-amplifier ${CMAKE_CURRENT_SOURCE_DIR}/amplifier/app/main.cpp maglev_participant)

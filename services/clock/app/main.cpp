@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
     clock.domain_id = settings.domain_id;
     clock.run_id = settings.run_id;
     clock.qos_file = settings.qos_file;
-    for (const auto& p : loaded.plan.participants) clock.participants.push_back(p.name);
+    for (const auto& p : participant::effective_plan(loaded, settings).participants)
+      clock.participants.push_back(p.name);
     clock.base_step_ns = loaded.plan.base_step_ns;
     clock.final_step = loaded.plan.total_steps - 1;
     clock.window_steps = lockstep.window_steps;

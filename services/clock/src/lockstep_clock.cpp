@@ -279,7 +279,8 @@ int Clock::run(nlohmann::json& result) {
   std::vector<nlohmann::json> partials;
   nlohmann::json participants = nlohmann::json::object();
   for (const auto& [name, record] : table_) {
-    digests[name] = record.digest;
+    // Sinks (the recorder) publish nothing: the run digest is about what the run produced.
+    if (record.samples > 0) digests[name] = record.digest;
     participants[name] = {{"digest", digest_hex(record.digest)}, {"samples", record.samples}};
     if (!record.summary_json.empty()) partials.push_back(nlohmann::json::parse(record.summary_json));
   }

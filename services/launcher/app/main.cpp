@@ -268,7 +268,7 @@ int run(int argc, char** argv) {
   const runtime::CommandLine args(argc, argv, options, {"fused", "print-commands", "help"}, {"skip"});
   if (args.flag("help") || args.positional().size() != 1) {
     std::fputs(
-        "usage: maglev-run SCENARIO [--fused] [--summary-json FILE] [--print-commands]\n"
+        "usage: maglev-run SCENARIO [--fused] [--record FILE] [--summary-json FILE] [--print-commands]\n"
         "                  [--skip NAME]... [--domain N] [--run-id N] [--qos FILE]\n"
         "                  [--ready-timeout S] [--log-level LEVEL]\n",
         args.flag("help") ? stdout : stderr);
@@ -288,6 +288,7 @@ int run(int argc, char** argv) {
     fused.run_id = settings.run_id;
     fused.progress_interval_s = progress_interval;
     fused.on_progress = [&](const nlohmann::json& p) { progress.update(p); };
+    if (settings.record) fused.record_settings = settings;
     result = launcher::run_fused(loaded, fused);
     progress.finish();
   } else {
@@ -298,12 +299,15 @@ int run(int argc, char** argv) {
                                        "--run-id", std::to_string(settings.run_id),
                                        "--qos", settings.qos_file.string()};
     if (!settings.log_level.empty()) common.insert(common.end(), {"--log-level", settings.log_level});
+    // Every process must know the run is recorded: the writers wait for the recorder's readers.
+    if (const auto record = args.value("record")) common.insert(common.end(), {"--record", *record});
+    const auto plan = participant::effective_plan(loaded, settings);
     std::vector<Command> commands;
     Command clock{"clock", {(bin / "maglev-clock").string()}};
     clock.argv.insert(clock.argv.end(), common.begin(), common.end());
     if (const auto timeout = args.value("ready-timeout"))
       clock.argv.insert(clock.argv.end(), {"--ready-timeout", *timeout});
-    for (const auto& p : loaded.plan.participants) {
+    for (const auto& p : plan.participants) {
       Command command{p.name, {(bin / p.executable).string()}};
       command.argv.insert(command.argv.end(), common.begin(), common.end());
       command.argv.insert(command.argv.end(), {"--participant", p.name});

@@ -33,7 +33,8 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv)
   std::vector<char*> args;
   for (auto& arg : argv) args.push_back(arg.data());
   args.push_back(nullptr);
-  const int rc = posix_spawn(&pid_, args[0], &actions, &attributes, args.data(), environ);
+  // posix_spawnp: a bare program name ("node") is looked up on PATH.
+  const int rc = posix_spawnp(&pid_, args[0], &actions, &attributes, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   close(out_pipe[1]);

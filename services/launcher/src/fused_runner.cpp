@@ -8,6 +8,8 @@
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/core/step_engine.hpp"
 #include "maglev/runtime/signal_codec.hpp"
+#include "maglev/launcher/recording_setup.hpp"
+#include "maglev/recording/step_order.hpp"
 #include "maglev/scenario/component_factory.hpp"
 
 namespace maglev::launcher {
@@ -41,6 +43,21 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
     const auto& inputs = plan.participants[c].inputs;
     for (std::size_t j = 0; j < inputs.size(); ++j) routes[inputs[j].topic].push_back({c, j});
   }
+  // Recording: the recorder's topics, order and writer, fed from memory instead of DDS.
+  std::unique_ptr<recording::RecordingWriter> recorder;
+  std::unique_ptr<recording::StepOrder> order;
+  std::map<std::string, std::size_t> recorded_topic;
+  if (options.record_settings && options.record_settings->record) {
+    const auto recorded_plan = scenario::with_recorder(plan);
+    const auto info = recording_info(loaded, recorded_plan, *options.record_settings, "fused");
+    std::vector<std::uint32_t> periods;
+    for (std::size_t t = 0; t < info.topics.size(); ++t) {
+      recorded_topic[info.topics[t].topic] = t;
+      periods.push_back(info.topics[t].period_steps);
+    }
+    order = std::make_unique<recording::StepOrder>(periods, final_step);
+    recorder = std::make_unique<recording::RecordingWriter>(record_options(*options.record_settings->record), info);
+  }
   std::vector<std::uint8_t> bytes;
   for (std::size_t p = 0; p < plan.participants.size(); ++p) {
     const auto& me = plan.participants[p];
@@ -57,8 +74,8 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
       member.output_samples.push_back(runtime::codec_for(output.signal_index).make_sample());
     member.engine = std::make_unique<StepEngine>(
         *member.component, std::move(config),
-        [&members, &routes, &bytes, &options, p](std::size_t i, const StepContext& ctx,
-                                                 const Signal& value) {
+        [&members, &routes, &bytes, &options, &order, &recorder, &recorded_topic, p](
+            std::size_t i, const StepContext& ctx, const Signal& value) {
           Member& self = members[p];
           const auto& port = self.component->outputs()[i];
           const auto& codec = runtime::codec_for(port.signal_index);
@@ -68,6 +85,13 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
           self.digest.add(bytes);
           ++self.samples;
           self.observer.observe(ctx.time_ns, ctx.period_ns, value);
+          if (order) {
+            order->push(recorded_topic.at(port.topic), ctx.step, ctx.time_ns, bytes, recording::wall_clock_ns());
+            order->drain([&](std::size_t t, std::uint64_t step, std::int64_t time_ns,
+                             std::span<const std::uint8_t> cdr, std::uint64_t publish_ns) {
+              recorder->write(t, step, time_ns, cdr, publish_ns);
+            });
+          }
           if (const auto found = routes.find(port.topic); found != routes.end())
             for (const Route& route : found->second)
               members[route.consumer].engine->push_input(route.input, ctx.step, value);
@@ -113,13 +137,19 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
   }
   const double wall_s = wall();
   progress(final_step);
+  nlohmann::json recording_section;
+  if (recorder) {
+    recorder->close("complete", final_step);
+    recording_section = {{"path", recorder->path().string()}, {"messages", recorder->messages()},
+                         {"bytes", recorder->bytes_written()}};
+  }
 
   std::map<std::string, std::uint64_t> digests;
   std::vector<nlohmann::json> partials;
   nlohmann::json participants = nlohmann::json::object();
   for (std::size_t p = 0; p < members.size(); ++p) {
     const auto& name = plan.participants[p].name;
-    digests[name] = members[p].digest.value();
+    if (members[p].samples > 0) digests[name] = members[p].digest.value();
     participants[name] = {{"digest", digest_hex(members[p].digest.value())},
                           {"samples", members[p].samples}};
     partials.push_back(members[p].observer.partial());
@@ -136,7 +166,9 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
           {"real_time_factor", sim_s / wall_s},
           {"digest", digest_hex(combine_run_digest(digests))},
           {"participants", participants},
-          {"metrics", merge_partial_metrics(partials)}};
+          {"metrics", recorder ? merge_partial_metrics({merge_partial_metrics(partials),
+                                                        {{"recording", recording_section}}})
+                               : merge_partial_metrics(partials)}};
 }
 
 }  // namespace maglev::launcher

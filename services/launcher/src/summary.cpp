@@ -67,6 +67,12 @@ std::string format_summary(const nlohmann::json& result) {
                           saturated, limited);
     text += "\n";
   }
+  if (metrics.contains("recording")) {
+    const auto& recording = metrics["recording"];
+    text += fmt::format("  recording: {} ({:.0f} messages, {:.1f} kB)\n",
+                        recording.value("path", std::string("?")), number(recording, "messages"),
+                        number(recording, "bytes") / 1e3);
+  }
   if (metrics.contains("gap_sensors")) {
     const auto& sensors = metrics["gap_sensors"];
     text += fmt::format("  gap sensors: {:.0f} readings, {:.0f} saturated, {:.0f} dropouts\n",

@@ -30,12 +30,12 @@ int participant_main(int argc, char** argv, std::string_view program,
     runtime::install_stop_signals();
     const auto loaded = scenario::load_scenario(args.required("scenario"));
     name = args.required("participant");
-    const auto& plan = loaded.plan;
+    const RunSettings settings = run_settings(args, loaded.scenario);
+    const auto plan = effective_plan(loaded, settings);
     const auto& me = plan.participant(name);
     if (std::find(accepted_kinds.begin(), accepted_kinds.end(), me.kind) == accepted_kinds.end())
       throw runtime::UsageError("participant '" + name + "' is a " + me.kind + ", which " +
                                 std::string(program) + " does not run (see maglev-run --print-commands)");
-    const RunSettings settings = run_settings(args, loaded.scenario);
     const auto lockstep = scenario::effective_lockstep(loaded.scenario);
 
     runtime::HostOptions host;

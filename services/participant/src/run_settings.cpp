@@ -5,7 +5,7 @@
 namespace maglev::participant {
 
 const std::set<std::string>& run_setting_options() {
-  static const std::set<std::string> options = {"domain", "run-id", "qos", "log-level"};
+  static const std::set<std::string> options = {"domain", "run-id", "qos", "log-level", "record"};
   return options;
 }
 
@@ -26,7 +26,25 @@ RunSettings run_settings(const runtime::CommandLine& args,
   }
   settings.qos_file = args.value("qos").value_or(runtime::default_qos_file().string());
   settings.log_level = args.value("log-level").value_or("");
+  if (scenario.has_record() || args.value("record")) {
+    RecordSettings record;
+    const auto& block = scenario.record();
+    record.path = args.value("record").value_or(block.path());
+    switch (block.compression()) {
+      case maglev::scenario::Record::ZSTD: record.compression = "zstd"; break;
+      case maglev::scenario::Record::LZ4: record.compression = "lz4"; break;
+      case maglev::scenario::Record::NONE: record.compression = ""; break;
+    }
+    record.chunk_size_bytes = block.chunk_size_bytes();
+    record.flush_interval_s = block.flush_interval_s();
+    settings.record = record;
+  }
   return settings;
+}
+
+scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,
+                                      const RunSettings& settings) {
+  return settings.record ? scenario::with_recorder(loaded.plan) : loaded.plan;
 }
 
 }  // namespace maglev::participant

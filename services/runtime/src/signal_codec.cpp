@@ -90,9 +90,11 @@ void from_idl(const bogie::CoilCurrent& d, CoilCurrents& s) {
 template <class SignalT, class IdlT, class PubSubT>
 class TypedCodec final : public SignalCodec {
  public:
-  explicit TypedCodec(std::string_view type_name) : type_name_(type_name) {}
+  TypedCodec(std::string_view type_name, std::string_view idl_file)
+      : type_name_(type_name), idl_file_(idl_file) {}
   std::size_t signal_index() const override { return kSignalIndex<SignalT>; }
   std::string_view idl_type_name() const override { return type_name_; }
+  std::string_view idl_file() const override { return idl_file_; }
   eprosima::fastdds::dds::TypeSupport make_type_support() const override {
     // TypeSupport owns the pointer it is given (the Fast DDS API offers no other form).
     return eprosima::fastdds::dds::TypeSupport(std::make_unique<PubSubT>().release());
@@ -129,19 +131,20 @@ class TypedCodec final : public SignalCodec {
 
  private:
   std::string_view type_name_;
+  std::string_view idl_file_;
 };
 
 }  // namespace
 
 const SignalCodec& codec_for(std::size_t signal_index) {
   static const TypedCodec<BogieTruth, bogie::PlantState, bogie::PlantStatePubSubType> truth(
-      "maglev::bogie::PlantState");
+      "maglev::bogie::PlantState", "maglev_bogie.idl");
   static const TypedCodec<GapReadings, bogie::GapMeasurement, bogie::GapMeasurementPubSubType>
-      gaps("maglev::bogie::GapMeasurement");
+      gaps("maglev::bogie::GapMeasurement", "maglev_bogie.idl");
   static const TypedCodec<CoilVoltages, bogie::CoilCommand, bogie::CoilCommandPubSubType> command(
-      "maglev::bogie::CoilCommand");
+      "maglev::bogie::CoilCommand", "maglev_bogie.idl");
   static const TypedCodec<CoilCurrents, bogie::CoilCurrent, bogie::CoilCurrentPubSubType> current(
-      "maglev::bogie::CoilCurrent");
+      "maglev::bogie::CoilCurrent", "maglev_bogie.idl");
   static const SignalCodec* const table[] = {&truth, &gaps, &command, &current};
   static_assert(std::size(table) == std::variant_size_v<Signal>);
   if (signal_index >= std::size(table))

@@ -4,14 +4,15 @@
 #include <map>
 
 #include "internal.hpp"
+#include "maglev/recording/replay_source.hpp"
 #include "maglev/scenario/model_configs.hpp"
 
 namespace maglev::scenario {
 namespace detail {
 namespace {
 
-std::unique_ptr<Component> instantiate(const Participant& participant,
-                                       std::uint64_t scenario_seed) {
+std::unique_ptr<Component> instantiate(const Participant& participant, const Scenario& scenario) {
+  const std::uint64_t scenario_seed = scenario.seed();
   switch (participant.component_case()) {
     case Participant::kBogiePlant:
       return std::make_unique<plant::BogiePlant>(to_bogie_plant_config(participant.bogie_plant()));
@@ -24,6 +25,15 @@ std::unique_ptr<Component> instantiate(const Participant& participant,
     case Participant::kBogieController:
       return std::make_unique<controller::BogieController>(
           to_controller_parameters(participant.bogie_controller()));
+    case Participant::kReplay: {
+      recording::ReplayConfig config;
+      config.file = participant.replay().file();
+      config.topics.assign(participant.replay().topic().begin(), participant.replay().topic().end());
+      config.period_steps = participant.period_steps();
+      config.base_step_ns = to_ns(scenario.base_step_s());
+      config.run_id = scenario.run_id();
+      return std::make_unique<recording::ReplaySource>(config);
+    }
     case Participant::COMPONENT_NOT_SET:
       break;
   }
@@ -42,6 +52,8 @@ std::string_view component_kind(const Participant& participant) {
       return "coil_amplifier";
     case Participant::kBogieController:
       return "bogie_controller";
+    case Participant::kReplay:
+      return "replay";
     case Participant::COMPONENT_NOT_SET:
       break;
   }
@@ -53,6 +65,7 @@ std::string_view executable_for_kind(std::string_view kind) {
   if (kind == "gap_sensors") return "maglev-sensors";
   if (kind == "coil_amplifier") return "maglev-amplifier";
   if (kind == "bogie_controller") return "maglev-controller";
+  if (kind == "replay") return "maglev-replay";
   return "";
 }
 
@@ -67,7 +80,7 @@ std::string producer_kind_hint(std::string_view topic) {
     prototypes[3].mutable_bogie_controller();
     for (const Participant& prototype : prototypes) {
       try {
-        const auto component = instantiate(prototype, 0);
+        const auto component = instantiate(prototype, Scenario());
         for (const PortDecl& port : component->outputs()) {
           kinds.emplace(port.topic, std::string(component_kind(prototype)));
         }
@@ -90,7 +103,7 @@ std::unique_ptr<Component> make_component_at(const Scenario& scenario, const Sou
     return ScenarioError(sink.diagnostics());
   };
   try {
-    return instantiate(participant, scenario.seed());
+    return instantiate(participant, scenario);
   } catch (const std::invalid_argument& error) {
     throw rejected(error);
   } catch (const std::domain_error& error) {

@@ -252,4 +252,22 @@ ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,
 }
 
 }  // namespace detail
+ScenarioPlan with_recorder(ScenarioPlan plan) {
+  if (plan.index_of(kRecorderName) < plan.participants.size()) return plan;
+  ParticipantPlan recorder;
+  recorder.name = kRecorderName;
+  recorder.period_steps = 1;
+  recorder.kind = "recorder";
+  recorder.executable = "maglev-recorder";
+  for (const auto& participant : plan.participants)
+    for (const auto& output : participant.outputs) {
+      recorder.inputs.push_back({output.topic, output.signal_index, maglev::Feedthrough::kDirect});
+      plan.consumers_of_topic[output.topic].push_back(kRecorderName);
+    }
+  plan.participants.push_back(std::move(recorder));
+  // A sink: last in the order, it feeds nobody.
+  plan.feedthrough_order.push_back(plan.participants.size() - 1);
+  return plan;
+}
+
 }  // namespace maglev::scenario

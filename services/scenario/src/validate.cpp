@@ -323,6 +323,10 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
     } else if (!valid_participant_name(participant.name())) {
       check.error(join_path(key, "name"), "participant name '" + participant.name() +
                                               "' may contain only letters, digits, '_' and '-'");
+    } else if (participant.name() == kRecorderName || participant.name() == "clock") {
+      check.error(join_path(key, "name"), "participant name '" + participant.name() +
+                                              "' is reserved (the run's own " +
+                                              participant.name() + " uses it)");
     } else {
       const auto [previous, inserted] =
           first_key_of_name.emplace(participant.name(), join_path(key, "name"));
@@ -347,7 +351,7 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
       case Participant::COMPONENT_NOT_SET:
         check.error(key, "participant '" + participant.name() +
                              "' has no component: expected one of bogie_plant, gap_sensors, "
-                             "coil_amplifier, bogie_controller");
+                             "coil_amplifier, bogie_controller, replay");
         break;
       case Participant::kBogiePlant:
         check_bogie_plant(check, participant.bogie_plant(), join_path(key, "bogie_plant"));
@@ -362,6 +366,14 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
         check_bogie_controller(check, participant.bogie_controller(),
                                join_path(key, "bogie_controller"));
         break;
+      case Participant::kReplay: {
+        const auto& replay = participant.replay();
+        const std::string replay_key = join_path(key, "replay");
+        if (!replay.has_file() || replay.file().empty())
+          check.error(join_path(replay_key, "file"), replay.has_file() ? "expected a file name" : std::string(kMissing));
+        if (replay.topic_size() == 0) check.error(join_path(replay_key, "topic"), "expected at least one topic to replay");
+        break;
+      }
     }
   }
 }
@@ -414,6 +426,16 @@ void validate(const Scenario& scenario, DiagnosticSink& sink) {
   }
   if (check.positive("lockstep", "stall_timeout_s", lockstep.stall_timeout_s())) {
     check.time("lockstep", "stall_timeout_s", lockstep.stall_timeout_s());
+  }
+
+  if (scenario.has_record()) {
+    const Record& record = scenario.record();
+    if (!record.has_path() || record.path().empty())
+      check.error("record.path", record.has_path() ? "expected a file name" : std::string(kMissing));
+    check.int_in_range("record", "chunk_size_bytes", record.chunk_size_bytes(), 1024,
+                       256u * 1024u * 1024u);
+    if (check.positive("record", "flush_interval_s", record.flush_interval_s()))
+      check.time("record", "flush_interval_s", record.flush_interval_s());
   }
 
   check_participants(check, scenario, total_steps, sink);

@@ -115,3 +115,58 @@ TEST(CommandLine, RejectsWhatItDoesNotKnow) {
 
 }  // namespace
 }  // namespace maglev::runtime
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include "maglev/runtime/embedded_idl.hpp"
+#include "maglev/runtime/raw_cdr_type.hpp"
+
+namespace maglev::runtime {
+namespace {
+
+TEST(RawCdrType, CarriesTheRealTypesBytesUnchanged) {
+  const SignalCodec& codec = codec_for<GapReadings>();
+  GapReadings gaps;
+  gaps.gap_m = {0.027, 0.0271, 0.0272, 0.0273};
+  auto sample = codec.make_sample();
+  codec.encode({9, 1230, 123000000}, gaps, sample.get());
+  std::vector<std::uint8_t> bytes;
+  codec.serialize(sample.get(), bytes);
+
+  auto raw_type = raw_type_support("maglev::bogie::GapMeasurement");
+  EXPECT_EQ(raw_type.get_type_name(), "maglev::bogie::GapMeasurement");
+  EXPECT_GE(raw_type->m_typeSize, bytes.size());
+  RawSample raw{bytes};
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(raw_type->m_typeSize);
+  ASSERT_TRUE(raw_type->serialize(&raw, &payload));
+  RawSample back;
+  ASSERT_TRUE(raw_type->deserialize(&payload, &back));
+  EXPECT_EQ(back.bytes, bytes);
+  // And the real type reads what the raw type wrote.
+  auto decoded = codec.make_sample();
+  codec.deserialize(back.bytes.data(), back.bytes.size(), decoded.get());
+  Signal value;
+  const Stamp stamp = codec.decode(decoded.get(), value);
+  EXPECT_EQ(std::get<GapReadings>(value).gap_m, gaps.gap_m);
+  const Stamp read = read_stamp(bytes);
+  EXPECT_EQ(read.run_id, 9u);
+  EXPECT_EQ(read.step, 1230u);
+  EXPECT_EQ(read.sim_time_ns, 123000000);
+  EXPECT_EQ(stamp.step, read.step);
+  EXPECT_THROW(raw_type_support("maglev::bogie::Nope"), std::invalid_argument);
+}
+
+TEST(EmbeddedIdl, SelfContainedTextInlinesIncludesOnce) {
+  const std::string text = self_contained_idl("maglev_bogie.idl");
+  EXPECT_EQ(text.find("#include"), std::string::npos);
+  EXPECT_NE(text.find("struct StepStamp"), std::string::npos);
+  EXPECT_NE(text.find("struct GapMeasurement"), std::string::npos);
+  const auto first = text.find("struct StepStamp");
+  EXPECT_EQ(text.find("struct StepStamp", first + 1), std::string::npos);
+  for (std::size_t i = 0; i < std::variant_size_v<Signal>; ++i)
+    EXPECT_NO_THROW(self_contained_idl(codec_for(i).idl_file()));
+  EXPECT_THROW(self_contained_idl("nope.idl"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace maglev::runtime

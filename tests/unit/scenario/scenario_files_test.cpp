@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -18,7 +20,13 @@ const std::filesystem::path kDataDir = kSourceDir / "tests/unit/scenario/data";
 std::vector<std::filesystem::path> shipped_scenarios() {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(kSourceDir / "scenarios")) {
-    if (entry.path().extension() == ".pbtxt") files.push_back(entry.path());
+    if (entry.path().extension() != ".pbtxt") continue;
+    // A scenario that replays a recording needs that recording: the integration tests make
+    // one and run it (tests/integration/recording_test.cpp).
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    if (text.find("replay {") != std::string::npos) continue;
+    files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   return files;

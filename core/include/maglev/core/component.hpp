@@ -81,6 +81,12 @@ class OutputFrame {
     values_[port.index] = value;
     written_[port.index] = 1;
   }
+  // For ports whose signal type is chosen at run time (declare_output_of_type).
+  void set_value(std::size_t index, const Signal& value) {
+    if (index >= values_.size()) throw std::out_of_range("no output port " + std::to_string(index));
+    values_[index] = value;
+    written_[index] = 1;
+  }
 
  private:
   std::span<Signal> values_;
@@ -111,6 +117,12 @@ class Component {
   OutputPort<T> declare_output(std::string topic) {
     outputs_.push_back({std::move(topic), kSignalIndex<T>, Feedthrough::kDirect});
     return {outputs_.size() - 1};
+  }
+  // An output whose signal type is known only at run time (a replayed topic); set it with
+  // OutputFrame::set_value. Returns its index.
+  std::size_t declare_output_of_type(std::string topic, std::size_t signal_index) {
+    outputs_.push_back({std::move(topic), signal_index, Feedthrough::kDirect});
+    return outputs_.size() - 1;
   }
 
  private:

@@ -4,15 +4,19 @@
 // to the same CDR bytes a DataWriter would send, so its digest equals the distributed run's.
 
 #include <functional>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
+#include "maglev/participant/run_settings.hpp"
 #include "maglev/scenario/scenario.hpp"
 
 namespace maglev::launcher {
 
 struct FusedOptions {
   std::uint32_t run_id = 1;
+  // Record the run: the same MCAP file the recorder process writes (mode "fused").
+  std::optional<participant::RunSettings> record_settings;
   double progress_interval_s = 1.0;
   std::function<void(const nlohmann::json&)> on_progress;  // same fields as the clock's
 };

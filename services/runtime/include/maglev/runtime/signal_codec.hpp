@@ -24,6 +24,7 @@ class SignalCodec {
   virtual ~SignalCodec() = default;
   virtual std::size_t signal_index() const = 0;
   virtual std::string_view idl_type_name() const = 0;  // e.g. "maglev::bogie::GapMeasurement"
+  virtual std::string_view idl_file() const = 0;       // e.g. "maglev_bogie.idl"
   virtual eprosima::fastdds::dds::TypeSupport make_type_support() const = 0;
   // A default-constructed sample of the IDL type.
   virtual std::shared_ptr<void> make_sample() const = 0;

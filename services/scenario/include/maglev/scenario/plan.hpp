@@ -40,6 +40,13 @@ struct ScenarioPlan {
   std::size_t index_of(std::string_view name) const;
 };
 
+// The recorder's reserved participant name; it subscribes to every topic of the run.
+inline constexpr const char* kRecorderName = "recorder";
+
+// The plan with the recorder added: it consumes every topic (so every writer waits for it
+// before step 0) and runs every base step. Idempotent.
+ScenarioPlan with_recorder(ScenarioPlan plan);
+
 // Direct-feedthrough graph: an edge p -> c when c reads, with Feedthrough::kDirect, a topic p
 // publishes. Returns the participant indices of one cycle in edge order (the first repeated
 // only implicitly), or an empty vector when the graph is acyclic.

@@ -1,0 +1,154 @@
+// maglev-recorder: the lockstep participant that records a run to MCAP.
+//
+//   maglev-recorder --scenario FILE [--record FILE] [--domain N] [--run-id N] [--qos FILE]
+//                   [--log-level LEVEL]
+//
+// It subscribes to every topic of the scenario with a raw CDR type (the bytes exactly as each
+// writer serialised them) and acknowledges step k to the clock only once every step-k sample
+// is in the writer, so nothing is dropped at any speed. It closes the file cleanly however the
+// run ends (complete, aborted, interrupted); after a SIGKILL every chunk written before it is
+// readable and `maglev-rec recover` rebuilds the index.
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "maglev/launcher/recording_setup.hpp"
+#include "maglev/participant/run_settings.hpp"
+#include "maglev/recording/recording_writer.hpp"
+#include "maglev/recording/step_order.hpp"
+#include "maglev/runtime/lockstep_session.hpp"
+#include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev/runtime/raw_cdr_type.hpp"
+#include "maglev/scenario/scenario.hpp"
+
+namespace {
+
+using namespace maglev;
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using runtime::ExitCode;
+
+class RecorderTask final : public runtime::LockstepTask {
+ public:
+  RecorderTask(const scenario::LoadedScenario& loaded, const scenario::ScenarioPlan& plan,
+               const participant::RunSettings& settings)
+      : info_(launcher::recording_info(loaded, plan, settings, "distributed")),
+        run_id_(settings.run_id),
+        order_(periods(info_), plan.total_steps - 1),
+        writer_(launcher::record_options(*settings.record), info_) {
+    dds_ = std::make_unique<runtime::DdsContext>(scenario::kRecorderName, settings.domain_id,
+                                                 settings.run_id, settings.qos_file);
+    for (std::size_t t = 0; t < info_.topics.size(); ++t) {
+      listeners_.push_back(std::make_unique<Listener>(*this, t));
+      const auto& topic = info_.topics[t];
+      readers_.emplace_back(topic.topic,
+                            dds_->create_reader(dds_->topic(topic.topic, runtime::raw_type_support(topic.type_name)),
+                                                runtime::kDataReaderProfile, listeners_.back().get(),
+                                                StatusMask::data_available()));
+    }
+    const auto lockstep = scenario::effective_lockstep(loaded.scenario);
+    session_ = std::make_unique<runtime::LockstepSession>(
+        *dds_,
+        runtime::SessionOptions{scenario::kRecorderName, settings.run_id, lockstep.window_steps,
+                                lockstep.ready_timeout_s, lockstep.stall_timeout_s},
+        *this);
+  }
+  ~RecorderTask() override { dds_.reset(); }
+
+  int run() { return session_->run(); }
+
+  std::string unmatched_connections() override { return runtime::describe_unmatched({}, {}, readers_); }
+  void grant_through(std::int64_t) override {}  // a sink: it never waits for the clock
+  std::int64_t completed_step() const override { return order_.complete_through(); }
+  bool finished() const override { return order_.complete_through() >= order_.final_step(); }
+  bool blocked_on_grant() const override { return false; }
+  std::string waiting_for() const override {
+    return "samples of step " + std::to_string(order_.complete_through() + 1);
+  }
+  std::string summary_json() const override {
+    return nlohmann::json{{"recording", {{"path", writer_.path().string()},
+                                         {"messages", writer_.messages()},
+                                         {"bytes", writer_.bytes_written()}}}}
+        .dump();
+  }
+  void on_end(runtime::RunEnd how, const std::string& why) override {
+    const std::string reason = how == runtime::RunEnd::kComplete ? "complete" : why;
+    writer_.close(reason, order_.complete_through());
+    spdlog::info("recorded {} messages to {} ({})", writer_.messages(), writer_.path().string(), reason);
+  }
+
+ private:
+  class Listener final : public DataReaderListener {
+   public:
+    Listener(RecorderTask& task, std::size_t topic) : task_(task), topic_(topic) {}
+    void on_data_available(DataReader* reader) override {
+      runtime::RawSample sample;
+      SampleInfo info;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK)
+        if (info.valid_data) task_.on_sample(topic_, std::move(sample.bytes));
+    }
+
+   private:
+    RecorderTask& task_;
+    std::size_t topic_;
+  };
+
+  static std::vector<std::uint32_t> periods(const recording::RecordingInfo& info) {
+    std::vector<std::uint32_t> out;
+    for (const auto& topic : info.topics) out.push_back(topic.period_steps);
+    return out;
+  }
+  void on_sample(std::size_t topic, std::vector<std::uint8_t> bytes) {
+    const std::uint64_t received = recording::wall_clock_ns();
+    session_->update([&] {
+      const runtime::Stamp stamp = runtime::read_stamp(bytes);
+      if (stamp.run_id != run_id_)
+        throw std::runtime_error("topic " + info_.topics[topic].topic + " carries run id " +
+                                 std::to_string(stamp.run_id) + ", expected " + std::to_string(run_id_));
+      order_.push(topic, stamp.step, stamp.sim_time_ns, std::move(bytes), received);
+      order_.drain([&](std::size_t t, std::uint64_t step, std::int64_t time_ns,
+                       std::span<const std::uint8_t> cdr, std::uint64_t publish_ns) {
+        writer_.write(t, step, time_ns, cdr, publish_ns);
+      });
+      writer_.flush_if_due();
+    });
+  }
+
+  recording::RecordingInfo info_;
+  std::uint32_t run_id_;
+  recording::StepOrder order_;
+  recording::RecordingWriter writer_;
+  std::vector<std::unique_ptr<Listener>> listeners_;
+  std::vector<std::pair<std::string, DataReader*>> readers_;
+  std::unique_ptr<runtime::DdsContext> dds_;
+  std::unique_ptr<runtime::LockstepSession> session_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    auto options = participant::run_setting_options();
+    options.insert({"scenario", "participant"});
+    const runtime::CommandLine args(argc, argv, options, {});
+    runtime::setup_logging(args.value("log-level").value_or(""));
+    runtime::install_stop_signals();
+    const auto loaded = scenario::load_scenario(args.required("scenario"));
+    const auto settings = participant::run_settings(args, loaded.scenario);
+    if (!settings.record)
+      throw runtime::UsageError("nothing to record: give --record FILE or a `record` block in the scenario");
+    const auto plan = participant::effective_plan(loaded, settings);
+    RecorderTask recorder(loaded, plan, settings);
+    return recorder.run();
+  } catch (const runtime::UsageError& error) {
+    spdlog::error("maglev-recorder: {}", error.what());
+    return ExitCode::kExitUsage;
+  } catch (const scenario::ScenarioError& error) {
+    spdlog::error("maglev-recorder: invalid scenario:\n{}", error.what());
+    return ExitCode::kExitUsage;
+  } catch (const std::exception& error) {
+    spdlog::error("maglev-recorder: {}", error.what());
+    return ExitCode::kExitFailed;
+  }
+}
