@@ -2,6 +2,7 @@
 set(MAGLEV_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/maglev_common.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/maglev_bogie.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/maglev_maggy.idl
 )
 set(MAGLEV_IDL_FILES ${MAGLEV_IDL_FILES} PARENT_SCOPE)
 set(gen_dir ${CMAKE_BINARY_DIR}/generated/idl)

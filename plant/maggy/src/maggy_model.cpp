@@ -195,10 +195,15 @@ Wrench MaggyModel::evaluate(const MagnetState& state, const SolenoidCurrents& cu
 }
 
 MagnetState::Vector MaggyModel::derivatives(const MagnetState::Vector& x,
-                                            const SolenoidCurrents& currents_a) const {
+                                            const SolenoidCurrents& currents_a,
+                                            const Wrench* external) const {
   // Seed 001 Eq. (1): m·a = F + m·g, I·α + ω × Iω = τ (body frame for `full`).
   const MagnetState state(x);
-  const Wrench w = evaluate(state, currents_a, nullptr);
+  Wrench w = evaluate(state, currents_a, nullptr);
+  if (external != nullptr) {
+    w.force_n += external->force_n;
+    w.torque_nm += external->torque_nm;
+  }
   MagnetState::Vector dx;
   dx.segment<3>(MagnetState::kX) = state.velocity();
   dx.segment<3>(MagnetState::kVx) = w.force_n / params_.magnet.mass_kg;
@@ -247,9 +252,9 @@ MagnetState::Vector MaggyModel::derivatives(const MagnetState::Vector& x,
 
 MagnetState::Vector MaggyModel::advance(const MagnetState::Vector& x,
                                         const SolenoidCurrents& currents_a, double duration_s,
-                                        int substeps) const {
+                                        int substeps, const Wrench* external) const {
   const auto f = [&](double /*t*/, const MagnetState::Vector& state) {
-    return derivatives(state, currents_a);
+    return derivatives(state, currents_a, external);
   };
   return plant::rk4_integrate(f, 0.0, x, duration_s / substeps, substeps);
 }

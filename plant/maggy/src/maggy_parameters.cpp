@@ -56,6 +56,7 @@ MaggyParameters maggy_v2_parameters() {
   p.magnet.length_m = 0.005;
   p.magnet.polarisation_t = 1.0;  // reference: J = −1.0 T with I = −J·l/μ0
   p.magnet.mass_kg = 0.077;
+  p.field_sensor_positions_m = {{0.0, 0.0, 0.0}, {0.015, 0.015, 0.0}, {0.015, -0.015, 0.0}};
   return p;
 }
 
@@ -68,6 +69,8 @@ MaggyParameters maggy_v4_parameters() {
   p.magnet.length_m = 0.004;
   p.magnet.polarisation_t = 1.1;  // reference: J = −1.1 T with I = −J·l/μ0
   p.magnet.mass_kg = 0.060;
+  p.field_sensor_positions_m = {
+      {-0.0003, 0.0, 0.0}, {-0.0326856, 0.0137257, 0.0}, {0.0130152, 0.0324254, 0.0}};
   return p;
 }
 

@@ -8,6 +8,8 @@
 
 #include "maglev_bogie.h"
 #include "maglev_bogiePubSubTypes.h"
+#include "maglev_maggy.h"
+#include "maglev_maggyPubSubTypes.h"
 
 namespace maglev::runtime {
 namespace {
@@ -87,6 +89,82 @@ void from_idl(const bogie::CoilCurrent& d, CoilCurrents& s) {
   s.status = copy_array<std::uint32_t>(d.status());
 }
 
+// Sensor-major flat arrays of 3-vectors: [s0.x, s0.y, s0.z, s1.x, …].
+template <std::size_t N>
+std::array<double, 3 * N> flatten3(const std::array<Vec3, N>& vectors) {
+  std::array<double, 3 * N> flat{};
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t axis = 0; axis < 3; ++axis) flat[3 * i + axis] = vectors[i][axis];
+  return flat;
+}
+template <std::size_t N>
+std::array<Vec3, N> unflatten3(const std::array<double, 3 * N>& flat) {
+  std::array<Vec3, N> vectors{};
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t axis = 0; axis < 3; ++axis) vectors[i][axis] = flat[3 * i + axis];
+  return vectors;
+}
+template <std::size_t Offset>
+Vec3 slice3(const std::array<double, 12>& state) {
+  return {state[Offset], state[Offset + 1], state[Offset + 2]};
+}
+
+void to_idl(const MagnetTruth& s, maggy::MagnetState& d) {
+  d.position_m(slice3<0>(s.state));
+  d.euler_rad(slice3<3>(s.state));
+  d.velocity_m_s(slice3<6>(s.state));
+  d.euler_rate_rad_s(slice3<9>(s.state));
+  d.force_n(s.force_n);
+  d.torque_nm(s.torque_nm);
+  d.solenoid_current_a(s.solenoid_current_a);
+  d.field_t(flatten3(s.field_t));
+  d.field_sensor_count(s.field_sensor_count);
+}
+void from_idl(const maggy::MagnetState& d, MagnetTruth& s) {
+  const std::array<const std::array<double, 3>*, 4> parts = {&d.position_m(), &d.euler_rad(),
+                                                             &d.velocity_m_s(), &d.euler_rate_rad_s()};
+  for (std::size_t p = 0; p < parts.size(); ++p)
+    for (std::size_t i = 0; i < 3; ++i) s.state[3 * p + i] = (*parts[p])[i];
+  s.force_n = d.force_n();
+  s.torque_nm = d.torque_nm();
+  s.solenoid_current_a = d.solenoid_current_a();
+  s.field_t = unflatten3<kFieldSensors>(d.field_t());
+  s.field_sensor_count = d.field_sensor_count();
+}
+
+void to_idl(const FieldReadings& s, maggy::FieldMeasurement& d) {
+  d.field_t(flatten3(s.field_t));
+  d.status(copy_array<std::uint32_t>(s.status));
+  d.sensor_count(s.sensor_count);
+}
+void from_idl(const maggy::FieldMeasurement& d, FieldReadings& s) {
+  s.field_t = unflatten3<kFieldSensors>(d.field_t());
+  s.status = copy_array<std::uint32_t>(d.status());
+  s.sensor_count = d.sensor_count();
+}
+
+void to_idl(const PwmDuties& s, maggy::PwmCommand& d) {
+  d.duty(s.duty);
+  d.status(s.status);
+}
+void from_idl(const maggy::PwmCommand& d, PwmDuties& s) {
+  s.duty = d.duty();
+  s.status = d.status();
+}
+
+void to_idl(const SolenoidCurrents& s, maggy::SolenoidCurrent& d) {
+  d.current_a(s.current_a);
+  d.voltage_v(s.voltage_v);
+  d.power_w(s.power_w);
+  d.status(copy_array<std::uint32_t>(s.status));
+}
+void from_idl(const maggy::SolenoidCurrent& d, SolenoidCurrents& s) {
+  s.current_a = d.current_a();
+  s.voltage_v = d.voltage_v();
+  s.power_w = d.power_w();
+  s.status = copy_array<std::uint32_t>(d.status());
+}
+
 template <class SignalT, class IdlT, class PubSubT>
 class TypedCodec final : public SignalCodec {
  public:
@@ -145,7 +223,16 @@ const SignalCodec& codec_for(std::size_t signal_index) {
       "maglev::bogie::CoilCommand", "maglev_bogie.idl");
   static const TypedCodec<CoilCurrents, bogie::CoilCurrent, bogie::CoilCurrentPubSubType> current(
       "maglev::bogie::CoilCurrent", "maglev_bogie.idl");
-  static const SignalCodec* const table[] = {&truth, &gaps, &command, &current};
+  static const TypedCodec<MagnetTruth, maggy::MagnetState, maggy::MagnetStatePubSubType> magnet(
+      "maglev::maggy::MagnetState", "maglev_maggy.idl");
+  static const TypedCodec<FieldReadings, maggy::FieldMeasurement, maggy::FieldMeasurementPubSubType>
+      field("maglev::maggy::FieldMeasurement", "maglev_maggy.idl");
+  static const TypedCodec<PwmDuties, maggy::PwmCommand, maggy::PwmCommandPubSubType> pwm(
+      "maglev::maggy::PwmCommand", "maglev_maggy.idl");
+  static const TypedCodec<SolenoidCurrents, maggy::SolenoidCurrent, maggy::SolenoidCurrentPubSubType>
+      solenoid("maglev::maggy::SolenoidCurrent", "maglev_maggy.idl");
+  static const SignalCodec* const table[] = {&truth, &gaps, &command, &current,
+                                             &magnet, &field, &pwm, &solenoid};
   static_assert(std::size(table) == std::variant_size_v<Signal>);
   if (signal_index >= std::size(table))
     throw std::out_of_range("no codec for signal index " + std::to_string(signal_index));

@@ -25,6 +25,8 @@ std::unique_ptr<Component> instantiate(const Participant& participant, const Sce
     case Participant::kBogieController:
       return std::make_unique<controller::BogieController>(
           to_controller_parameters(participant.bogie_controller()));
+    case Participant::kMaggyPlant:
+      return std::make_unique<maggy::MaggyPlant>(to_maggy_plant_config(participant.maggy_plant()));
     case Participant::kReplay: {
       recording::ReplayConfig config;
       config.file = participant.replay().file();
@@ -54,6 +56,8 @@ std::string_view component_kind(const Participant& participant) {
       return "bogie_controller";
     case Participant::kReplay:
       return "replay";
+    case Participant::kMaggyPlant:
+      return "maggy_plant";
     case Participant::COMPONENT_NOT_SET:
       break;
   }
@@ -61,7 +65,7 @@ std::string_view component_kind(const Participant& participant) {
 }
 
 std::string_view executable_for_kind(std::string_view kind) {
-  if (kind == "bogie_plant") return "maglev-plant";
+  if (kind == "bogie_plant" || kind == "maggy_plant") return "maglev-plant";
   if (kind == "gap_sensors") return "maglev-sensors";
   if (kind == "coil_amplifier") return "maglev-amplifier";
   if (kind == "bogie_controller") return "maglev-controller";

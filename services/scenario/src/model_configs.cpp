@@ -53,6 +53,32 @@ sensors::GapSensorParameters to_gap_sensor_parameters(const GapSensor& sensor) {
   return out;
 }
 
+// The waveform of a disturbance message (the bogie's or the magnet's: the same `shape` oneof).
+template <class Message>
+Waveform to_waveform(const Message& d) {
+  Waveform wave;
+  switch (d.shape_case()) {
+    case Message::kStep:
+      wave = {WaveShape::kStep, seconds_to_ns(d.step().start_s()), 0, d.step().amplitude(), 0.0, 0.0};
+      break;
+    case Message::kPulse:
+      wave = {WaveShape::kPulse, seconds_to_ns(d.pulse().start_s()), seconds_to_ns(d.pulse().duration_s()),
+              d.pulse().amplitude(), 0.0, 0.0};
+      break;
+    case Message::kRamp:
+      wave = {WaveShape::kRamp, seconds_to_ns(d.ramp().start_s()), seconds_to_ns(d.ramp().duration_s()),
+              d.ramp().amplitude(), 0.0, 0.0};
+      break;
+    case Message::kSine:
+      wave = {WaveShape::kSine, seconds_to_ns(d.sine().start_s()), seconds_to_ns(d.sine().duration_s()),
+              d.sine().amplitude(), d.sine().frequency_hz(), d.sine().phase_rad()};
+      break;
+    case Message::SHAPE_NOT_SET:
+      break;  // rejected by validation
+  }
+  return wave;
+}
+
 controller::PidGains to_pid_gains(const Pid& pid) {
   controller::PidGains out;
   out.kp = pid.kp();
@@ -88,35 +114,14 @@ plant::DisturbanceEvent to_disturbance_event(const Disturbance& disturbance) {
       break;  // rejected by validation
   }
 
-  switch (disturbance.shape_case()) {
-    case Disturbance::kStep:
-      event.shape = plant::WaveShape::kStep;
-      event.start_ns = seconds_to_ns(disturbance.step().start_s());
-      event.amplitude = disturbance.step().amplitude();
-      break;
-    case Disturbance::kPulse:
-      event.shape = plant::WaveShape::kPulse;
-      event.start_ns = seconds_to_ns(disturbance.pulse().start_s());
-      event.duration_ns = seconds_to_ns(disturbance.pulse().duration_s());
-      event.amplitude = disturbance.pulse().amplitude();
-      break;
-    case Disturbance::kRamp:
-      event.shape = plant::WaveShape::kRamp;
-      event.start_ns = seconds_to_ns(disturbance.ramp().start_s());
-      event.duration_ns = seconds_to_ns(disturbance.ramp().duration_s());
-      event.amplitude = disturbance.ramp().amplitude();
-      break;
-    case Disturbance::kSine:
-      event.shape = plant::WaveShape::kSine;
-      event.start_ns = seconds_to_ns(disturbance.sine().start_s());
-      event.duration_ns = seconds_to_ns(disturbance.sine().duration_s());
-      event.amplitude = disturbance.sine().amplitude();
-      event.frequency_hz = disturbance.sine().frequency_hz();
-      event.phase_rad = disturbance.sine().phase_rad();
-      break;
-    case Disturbance::SHAPE_NOT_SET:
-      break;  // rejected by validation
-  }
+  const Waveform wave = to_waveform(disturbance);
+  event.shape = wave.shape;
+  event.start_ns = wave.start_ns;
+  event.duration_ns = wave.duration_ns;
+  event.amplitude = wave.amplitude;
+  event.frequency_hz = wave.frequency_hz;
+  event.phase_rad = wave.phase_rad;
+
   return event;
 }
 
@@ -194,6 +199,28 @@ controller::BogieControllerParameters to_controller_parameters(const BogieContro
   params.voltage_limit_v = controller.voltage_limit_v();
   params.compute_delay_samples = controller.compute_delay_samples();
   return params;
+}
+
+maggy::MaggyPlantConfig to_maggy_plant_config(const MaggyPlant& plant) {
+  maggy::MaggyPlantConfig config;
+  config.params = plant.parameters() == MaggyPlant::V4 ? maggy::maggy_v4_parameters() : maggy::maggy_v2_parameters();
+  if (plant.inertia() == MaggyPlant::SEED_FORMULA)
+    config.params.magnet.inertia_kg_m2 =
+        maggy::seed_formula_inertia(config.params.magnet.mass_kg, config.params.magnet.radius_m);
+  config.options.fidelity = plant.fidelity() == MaggyPlant::SEED ? maggy::Fidelity::kSeed : maggy::Fidelity::kFull;
+  config.options.source_model = plant.model() == MaggyPlant::ACCURATE ? maggy::SourceModel::kAccurate
+                                                                      : maggy::SourceModel::kFast;
+  config.options.points = static_cast<int>(plant.points());
+  config.options.bias_current_a = plant.bias_current_a();
+  config.substeps = static_cast<int>(plant.substeps());
+  if (plant.has_equilibrium_z_m()) config.equilibrium_z_m = plant.equilibrium_z_m();
+  const auto& o = plant.initial();
+  config.initial_offset = {o.x_m(),          o.y_m(),          o.z_m(),         o.roll_rad(),
+                           o.pitch_rad(),    o.yaw_rad(),      o.vx_m_s(),      o.vy_m_s(),
+                           o.vz_m_s(),       o.roll_rate_rad_s(), o.pitch_rate_rad_s(), o.yaw_rate_rad_s()};
+  for (const MaggyDisturbance& d : plant.disturbance())
+    config.disturbances.push_back({static_cast<int>(d.axis()), to_waveform(d)});
+  return config;
 }
 
 }  // namespace maglev::scenario

@@ -93,18 +93,9 @@ class Checker {
 
 // ---------------------------------------------------------------- bogie plant
 
-void check_disturbance(Checker& check, const Disturbance& disturbance, const std::string& key) {
-  switch (disturbance.target_case()) {
-    case Disturbance::TARGET_NOT_SET:
-      check.error(key, "disturbance has no target: expected dof or pole");
-      break;
-    case Disturbance::kPole:
-      check.pole(key, "pole", disturbance.pole());
-      break;
-    case Disturbance::kDof:
-      break;
-  }
-
+// The waveform of a disturbance message (the bogie's or the magnet's: the same `shape` oneof).
+template <class Message>
+void check_wave(Checker& check, const Message& disturbance, const std::string& key) {
   // Every shape has start_s and amplitude; pulse and ramp a duration > 0; sine a frequency.
   const auto start_and_amplitude = [&](const auto& wave, const std::string& wave_key) {
     if (check.required(wave.has_start_s(), wave_key, "start_s")) {
@@ -122,25 +113,25 @@ void check_disturbance(Checker& check, const Disturbance& disturbance, const std
   };
 
   switch (disturbance.shape_case()) {
-    case Disturbance::SHAPE_NOT_SET:
+    case Message::SHAPE_NOT_SET:
       check.error(key, "disturbance has no shape: expected one of step, pulse, ramp, sine");
       break;
-    case Disturbance::kStep:
+    case Message::kStep:
       start_and_amplitude(disturbance.step(), join_path(key, "step"));
       break;
-    case Disturbance::kPulse: {
+    case Message::kPulse: {
       const std::string wave_key = join_path(key, "pulse");
       start_and_amplitude(disturbance.pulse(), wave_key);
       positive_duration(disturbance.pulse(), wave_key);
       break;
     }
-    case Disturbance::kRamp: {
+    case Message::kRamp: {
       const std::string wave_key = join_path(key, "ramp");
       start_and_amplitude(disturbance.ramp(), wave_key);
       positive_duration(disturbance.ramp(), wave_key);
       break;
     }
-    case Disturbance::kSine: {
+    case Message::kSine: {
       const std::string wave_key = join_path(key, "sine");
       const SineWave& sine = disturbance.sine();
       start_and_amplitude(sine, wave_key);
@@ -152,6 +143,44 @@ void check_disturbance(Checker& check, const Disturbance& disturbance, const std
       break;
     }
   }
+}
+
+void check_maggy_plant(Checker& check, const MaggyPlant& plant, const std::string& key) {
+  check.int_in_range(key, "points", plant.points(), 3, 100000);
+  check.int_in_range(key, "substeps", plant.substeps(), 1, 1000000);
+  check.finite(key, "bias_current_a", plant.bias_current_a());
+  if (plant.has_equilibrium_z_m()) check.positive(key, "equilibrium_z_m", plant.equilibrium_z_m());
+  const auto& o = plant.initial();
+  const std::string initial = join_path(key, "initial");
+  for (const auto& [name, value] :
+       std::initializer_list<std::pair<const char*, double>>{{"x_m", o.x_m()}, {"y_m", o.y_m()}, {"z_m", o.z_m()},
+                                                              {"roll_rad", o.roll_rad()}, {"pitch_rad", o.pitch_rad()},
+                                                              {"yaw_rad", o.yaw_rad()}, {"vx_m_s", o.vx_m_s()},
+                                                              {"vy_m_s", o.vy_m_s()}, {"vz_m_s", o.vz_m_s()},
+                                                              {"roll_rate_rad_s", o.roll_rate_rad_s()},
+                                                              {"pitch_rate_rad_s", o.pitch_rate_rad_s()},
+                                                              {"yaw_rate_rad_s", o.yaw_rate_rad_s()}})
+    check.finite(initial, name, value);
+  for (int i = 0; i < plant.disturbance_size(); ++i) {
+    const std::string d_key = join_path(key, "disturbance[" + std::to_string(i) + "]");
+    const MaggyDisturbance& d = plant.disturbance(i);
+    if (!d.has_axis()) check.error(join_path(d_key, "axis"), "required field is missing: expected FORCE_X … TORQUE_Z");
+    check_wave(check, d, d_key);
+  }
+}
+
+void check_disturbance(Checker& check, const Disturbance& disturbance, const std::string& key) {
+  switch (disturbance.target_case()) {
+    case Disturbance::TARGET_NOT_SET:
+      check.error(key, "disturbance has no target: expected dof or pole");
+      break;
+    case Disturbance::kPole:
+      check.pole(key, "pole", disturbance.pole());
+      break;
+    case Disturbance::kDof:
+      break;
+  }
+  check_wave(check, disturbance, key);
 }
 
 void check_bogie_plant(Checker& check, const BogiePlant& plant, const std::string& key) {
@@ -351,7 +380,7 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
       case Participant::COMPONENT_NOT_SET:
         check.error(key, "participant '" + participant.name() +
                              "' has no component: expected one of bogie_plant, gap_sensors, "
-                             "coil_amplifier, bogie_controller, replay");
+                             "coil_amplifier, bogie_controller, replay, maggy_plant");
         break;
       case Participant::kBogiePlant:
         check_bogie_plant(check, participant.bogie_plant(), join_path(key, "bogie_plant"));
@@ -365,6 +394,9 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
       case Participant::kBogieController:
         check_bogie_controller(check, participant.bogie_controller(),
                                join_path(key, "bogie_controller"));
+        break;
+      case Participant::kMaggyPlant:
+        check_maggy_plant(check, participant.maggy_plant(), join_path(key, "maggy_plant"));
         break;
       case Participant::kReplay: {
         const auto& replay = participant.replay();

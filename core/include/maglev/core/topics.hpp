@@ -7,4 +7,9 @@ inline constexpr const char* kBogieTruth = "bogie/truth";
 inline constexpr const char* kBogieGaps = "bogie/gaps";
 inline constexpr const char* kBogieCoilCommand = "bogie/coil_command";
 inline constexpr const char* kBogieCoilCurrent = "bogie/coil_current";
+
+inline constexpr const char* kMaggyTruth = "maggy/truth";
+inline constexpr const char* kMaggyField = "maggy/field";          // simulated sensors or the rig
+inline constexpr const char* kMaggyPwm = "maggy/pwm_command";      // the controller's duties
+inline constexpr const char* kMaggyCurrent = "maggy/solenoid_current";
 }  // namespace maglev::topics

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "maglev/core/signals.hpp"
+#include "maglev/core/waveform.hpp"
 
 namespace maglev::plant {
 
@@ -17,12 +18,7 @@ enum class DisturbanceTarget {
   kPoleLoad,     // downward load on one pole, N
 };
 
-enum class WaveShape {
-  kStep,   // amplitude from start on
-  kPulse,  // amplitude during [start, start + duration)
-  kRamp,   // 0 before start, linear to amplitude over duration, amplitude after
-  kSine,   // amplitude·sin(2π f (t − start) + phase) from start, for duration (0: no end)
-};
+using WaveShape = maglev::WaveShape;
 
 struct DisturbanceEvent {
   DisturbanceTarget target = DisturbanceTarget::kForceZ;
@@ -33,6 +29,10 @@ struct DisturbanceEvent {
   double amplitude = 0.0;     // N or N·m
   double frequency_hz = 0.0;  // kSine
   double phase_rad = 0.0;     // kSine
+
+  Waveform waveform() const {
+    return {shape, start_ns, duration_ns, amplitude, frequency_hz, phase_rad};
+  }
 };
 
 class DisturbanceSchedule {

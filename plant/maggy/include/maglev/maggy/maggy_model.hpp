@@ -102,14 +102,17 @@ class MaggyModel {
   Wrench wrench_and_energy(const MagnetState& state, const SolenoidCurrents& currents_a,
                            double& magnetic_energy_j) const;
 
-  // η̇ = f(η, u): Newton–Euler Eq. (1) with gravity at the options' fidelity.
+  // η̇ = f(η, u): Newton–Euler Eq. (1) with gravity at the options' fidelity; `external`
+  // (world frame, about the centre of mass) adds a disturbance to the magnetic wrench.
   MagnetState::Vector derivatives(const MagnetState::Vector& x,
-                                  const SolenoidCurrents& currents_a) const;
+                                  const SolenoidCurrents& currents_a,
+                                  const Wrench* external = nullptr) const;
 
   // The state after `duration_s` at constant currents: `substeps` classical RK4 steps
   // (plant/include/maglev/plant/rk4.hpp). The plant's default is one step per 200 µs sample.
   MagnetState::Vector advance(const MagnetState::Vector& x, const SolenoidCurrents& currents_a,
-                              double duration_s, int substeps = 1) const;
+                              double duration_s, int substeps = 1,
+                              const Wrench* external = nullptr) const;
 
   // Kinetic + gravitational + magnetic energy (J). Kinetic: ½m|v|² + ½ωᵀIω with the body
   // rate ω = W·q̇ (full fidelity) or ω = q̇ (seed fidelity, its own approximation).

@@ -72,6 +72,8 @@ struct MaggyParameters {
   LevitatingMagnetParameters magnet;
   BaseField base_field = BaseField::kPermanentMagnets;
   double gravity_m_s2 = kStandardGravity;
+  // 3-axis Hall sensors (TLE493D) in the base plane (published positions, reference table).
+  std::vector<Eigen::Vector3d> field_sensor_positions_m;
 };
 
 // The shipped sets (../shared/reference/maggy_rig.md). Solenoid order: x+, y+, x−, y− as in

@@ -7,6 +7,7 @@
 
 #include "maglev/amplifier/coil_amplifier.hpp"
 #include "maglev/controller/bogie_controller.hpp"
+#include "maglev/maggy/maggy_plant.hpp"
 #include "maglev/plant/bogie_plant.hpp"
 #include "maglev/sensors/gap_sensor_array.hpp"
 #include "scenario.pb.h"
@@ -29,5 +30,8 @@ amplifier::CoilAmplifierConfig to_coil_amplifier_config(const CoilAmplifier& amp
 
 // An unset setpoint_z_m becomes NaN (the controller takes its first valid measurement).
 controller::BogieControllerParameters to_controller_parameters(const BogieController& controller);
+
+// The magnet plant: a shipped parameter set (V2, V4) with the scenario's numerical options.
+maggy::MaggyPlantConfig to_maggy_plant_config(const MaggyPlant& plant);
 
 }  // namespace maglev::scenario

@@ -1,0 +1,59 @@
+#pragma once
+// The solenoid rig's plant as a component: publishes the magnet's true state, the wrench on
+// it and the true field at the sensor positions (no feedthrough), then integrates seed 001's
+// dynamics over the step with RK4, holding the solenoid currents.
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "maglev/core/component.hpp"
+#include "maglev/core/waveform.hpp"
+#include "maglev/maggy/equilibrium.hpp"
+#include "maglev/maggy/maggy_model.hpp"
+
+namespace maglev::maggy {
+
+// A disturbance wrench on the magnet (world frame, about its centre): force along x, y, z
+// (axis 0..2, N) or torque about x, y, z (axis 3..5, N·m).
+struct MaggyDisturbance {
+  int axis = 0;
+  Waveform wave;
+};
+
+struct MaggyPlantConfig {
+  MaggyParameters params = maggy_v2_parameters();
+  MaggyModelOptions options;
+  int substeps = 1;  // RK4 steps per plant period
+  // The equilibrium the run starts from: the lowest stable-in-z height with zero currents,
+  // or the one nearest this height.
+  std::optional<double> equilibrium_z_m;
+  std::array<double, 12> initial_offset{};  // added to the equilibrium state
+  std::vector<MaggyDisturbance> disturbances;
+};
+
+class MaggyPlant final : public Component {
+ public:
+  explicit MaggyPlant(MaggyPlantConfig config);
+
+  void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
+  void advance(const StepContext& ctx, const InputFrame& in) override;
+
+  const MaggyModel& model() const { return model_; }
+  const MagnetState& state() const { return state_; }
+  const VerticalEquilibrium& equilibrium() const { return equilibrium_; }
+
+ private:
+  Wrench disturbance_at(std::int64_t t_ns) const;
+  void check_state(double t_s) const;
+
+  MaggyPlantConfig config_;
+  MaggyModel model_;
+  VerticalEquilibrium equilibrium_;
+  MagnetState state_;
+  SolenoidCurrents held_currents_{};
+  OutputPort<MagnetTruth> truth_out_;
+  InputPort<maglev::SolenoidCurrents> currents_in_;
+};
+
+}  // namespace maglev::maggy

@@ -1,0 +1,108 @@
+#include "maglev/maggy/maggy_plant.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "maglev/core/topics.hpp"
+
+namespace maglev::maggy {
+
+namespace {
+VerticalEquilibrium choose_equilibrium(const MaggyModel& model, std::optional<double> near_z_m) {
+  const auto equilibria = find_vertical_equilibria(model, SolenoidCurrents{});
+  const VerticalEquilibrium* best = nullptr;
+  for (const auto& e : equilibria) {
+    if (!e.stable_in_z) continue;
+    if (best == nullptr) best = &e;
+    if (near_z_m && std::abs(e.z_m - *near_z_m) < std::abs(best->z_m - *near_z_m)) best = &e;
+  }
+  if (best == nullptr)
+    throw std::invalid_argument("maggy plant: no height between the base and 0.5 m where the magnet "
+                                "floats stably in z with zero solenoid currents (" +
+                                std::to_string(equilibria.size()) + " unstable equilibria)");
+  return *best;
+}
+}  // namespace
+
+MaggyPlant::MaggyPlant(MaggyPlantConfig config)
+    : config_(std::move(config)),
+      model_(config_.params, config_.options),
+      equilibrium_(choose_equilibrium(model_, config_.equilibrium_z_m)),
+      state_(rest_state_on_axis(equilibrium_.z_m)) {
+  if (config_.substeps < 1) throw std::invalid_argument("maggy plant: substeps must be >= 1");
+  if (config_.params.field_sensor_positions_m.size() > kFieldSensors)
+    throw std::invalid_argument("maggy plant: at most " + std::to_string(kFieldSensors) + " field sensors");
+  for (const auto& d : config_.disturbances)
+    if (d.axis < 0 || d.axis > 5) throw std::invalid_argument("maggy plant: disturbance axis must be 0..5");
+  for (std::size_t i = 0; i < 12; ++i) state_.x(static_cast<int>(i)) += config_.initial_offset[i];
+  truth_out_ = declare_output<MagnetTruth>(topics::kMaggyTruth);
+  currents_in_ = declare_input<maglev::SolenoidCurrents>(topics::kMaggyCurrent, Feedthrough::kNone);
+}
+
+Wrench MaggyPlant::disturbance_at(std::int64_t t_ns) const {
+  Wrench w;
+  for (const auto& d : config_.disturbances) {
+    const double value = waveform_value(d.wave, t_ns);
+    if (d.axis < 3) w.force_n(d.axis) += value;
+    else w.torque_nm(d.axis - 3) += value;
+  }
+  return w;
+}
+
+void MaggyPlant::output(const StepContext&, const InputFrame&, OutputFrame& out) {
+  MagnetTruth truth;
+  for (std::size_t i = 0; i < 12; ++i) truth.state[i] = state_.x(static_cast<int>(i));
+  const Wrench w = model_.wrench(state_, held_currents_);
+  for (int axis = 0; axis < 3; ++axis) {
+    truth.force_n[static_cast<std::size_t>(axis)] = w.force_n(axis);
+    truth.torque_nm[static_cast<std::size_t>(axis)] = w.torque_nm(axis);
+  }
+  truth.solenoid_current_a = held_currents_;
+  const auto& sensors = config_.params.field_sensor_positions_m;
+  truth.field_sensor_count = static_cast<std::uint32_t>(sensors.size());
+  for (std::size_t s = 0; s < sensors.size(); ++s) {
+    // Every source: base magnets and solenoids (currents held) and the levitating magnet.
+    const Eigen::Vector3d b =
+        model_.sources().field_at(sensors[s], held_currents_) + model_.magnet_field_at(state_, sensors[s]);
+    truth.field_t[s] = {b.x(), b.y(), b.z()};
+  }
+  out.set(truth_out_, truth);
+}
+
+void MaggyPlant::advance(const StepContext& ctx, const InputFrame& in) {
+  const auto& currents = in.get(currents_in_).current_a;
+  for (std::size_t i = 0; i < kSolenoids; ++i) {
+    if (!std::isfinite(currents[i]))
+      throw ModelError("maggy plant: solenoid " + std::to_string(i + 1) + " current is not finite at t = " +
+                       std::to_string(ctx.time_s()) + " s");
+    held_currents_[i] = currents[i];
+  }
+  // Disturbances are sampled at the start of each substep and held over it.
+  const double h = ctx.period_s() / config_.substeps;
+  const std::int64_t h_ns = ctx.period_ns / config_.substeps;
+  for (int k = 0; k < config_.substeps; ++k) {
+    const Wrench external = disturbance_at(ctx.time_ns + k * h_ns);
+    state_.x = model_.advance(state_.x, held_currents_, h, 1, &external);
+  }
+  check_state(ctx.time_s() + ctx.period_s());
+}
+
+void MaggyPlant::check_state(double t_s) const {
+  for (int i = 0; i < 12; ++i)
+    if (!std::isfinite(state_.x(i)))
+      throw ModelError("maggy plant: state is not finite at t = " + std::to_string(t_s) + " s");
+  if (model_.lowest_point_m(state_) < model_.sources().top_of_base_m())
+    throw ModelError("maggy plant: the magnet fell onto the base at t = " + std::to_string(t_s) +
+                     " s (centre at x = " + std::to_string(state_.px() * 1e3) + " mm, y = " +
+                     std::to_string(state_.py() * 1e3) + " mm, z = " + std::to_string(state_.pz() * 1e3) +
+                     " mm)");
+  // Beyond this the magnet has left the rig (thrown off sideways or upwards).
+  if (std::hypot(state_.px(), state_.py()) > 0.2 || state_.pz() > 0.5)
+    throw ModelError("maggy plant: the magnet left the rig at t = " + std::to_string(t_s) + " s (x = " +
+                     std::to_string(state_.px() * 1e3) + " mm, y = " + std::to_string(state_.py() * 1e3) +
+                     " mm, z = " + std::to_string(state_.pz() * 1e3) + " mm)");
+}
+
+}  // namespace maglev::maggy
