@@ -198,6 +198,36 @@ std::vector<Panel> default_panels(const recording::Recording& recording) {
       commands.series.push_back({"bogie/coil_command", fmt::format("voltage_v[{}]", i), fmt::format("coil {}", i + 1), 1.0});
     panels.push_back(commands);
   }
+  if (has("maggy/truth")) {
+    constexpr double kMm = 1e3;
+    constexpr double kDeg = 180.0 / std::numbers::pi;
+    panels.push_back({"Magnet position (lateral)", "position [mm]",
+                      {{"maggy/truth", "position_m[0]", "x", kMm}, {"maggy/truth", "position_m[1]", "y", kMm}}});
+    panels.push_back({"Magnet height", "z [mm]", {{"maggy/truth", "position_m[2]", "z", kMm}}});
+    panels.push_back({"Magnet attitude", "angle [deg]",
+                      {{"maggy/truth", "euler_rad[0]", "roll ψ", kDeg}, {"maggy/truth", "euler_rad[1]", "pitch θ", kDeg}}});
+  }
+  if (has("maggy/field")) {
+    Panel field{"Field readings", "field [mT]", {}};
+    static constexpr const char* kAxes[] = {"x", "y", "z"};
+    for (int sensor = 0; sensor < 3; ++sensor)
+      for (int axis = 0; axis < 3; ++axis)
+        field.series.push_back({"maggy/field", fmt::format("field_t[{}]", 3 * sensor + axis),
+                                fmt::format("sensor {} B{}", sensor + 1, kAxes[axis]), 1e3});
+    panels.push_back(field);
+  }
+  if (has("maggy/solenoid_current")) {
+    Panel currents{"Solenoid currents", "current [A]", {}};
+    for (int i = 0; i < 4; ++i)
+      currents.series.push_back({"maggy/solenoid_current", fmt::format("current_a[{}]", i), fmt::format("solenoid {}", i + 1), 1.0});
+    panels.push_back(currents);
+  }
+  if (has("maggy/pwm_command")) {
+    Panel duties{"PWM commands", "duty [of ±4096]", {}};
+    for (int i = 0; i < 4; ++i)
+      duties.series.push_back({"maggy/pwm_command", fmt::format("duty[{}]", i), fmt::format("solenoid {}", i + 1), 1.0});
+    panels.push_back(duties);
+  }
   if (panels.empty())
     throw std::runtime_error("no default figure for these topics; choose with --topic T --field F");
   return panels;

@@ -55,6 +55,37 @@ std::string format_summary(const nlohmann::json& result) {
     text += fmt::format("  pole gaps: RMS error{} mm (all {:.4f} mm); range{} mm\n", rms,
                         number(gaps, "rms_error_all") * kMmPerM, range);
   }
+  if (metrics.contains("magnet")) {
+    const auto& magnet = metrics["magnet"];
+    text += "  DOF    peak deviation       at      overshoot  2% settling   RMS deviation\n";
+    for (const char* axis : {"x", "y", "z"}) text += dof_row(axis, magnet["dof"][axis], kMmPerM, "mm");
+    text += dof_row("roll", magnet["dof"]["roll"], kDegPerRad, "deg");
+    text += dof_row("pitch", magnet["dof"]["pitch"], kDegPerRad, "deg");
+    const auto& lateral = magnet["lateral"];
+    text += fmt::format("  lateral offset from the axis: peak {:.3f} mm, RMS {:.3f} mm, final {:.3f} mm\n",
+                        number(lateral, "peak") * kMmPerM, number(lateral, "rms") * kMmPerM,
+                        number(lateral, "final") * kMmPerM);
+  }
+  if (metrics.contains("solenoids")) {
+    const auto& solenoids = metrics["solenoids"];
+    text += fmt::format("  solenoids: energy {:.3f} J, peak current {:.3f} A, RMS current {:.3f} A, peak power {:.2f} W",
+                        number(solenoids, "energy_j"), number(solenoids, "peak_current_a"),
+                        number(solenoids, "rms_current_a"), number(solenoids, "peak_power_w"));
+    if (number(solenoids, "current_limited_samples") > 0)
+      text += fmt::format(" ({:.0f} current-limited coil steps)", number(solenoids, "current_limited_samples"));
+    text += "\n";
+  }
+  if (metrics.contains("pwm")) {
+    const auto& pwm = metrics["pwm"];
+    text += fmt::format("  PWM: peak duty {:.0f} of 4096, {:.0f} clamped, {:.0f} safe-state samples\n",
+                        number(pwm, "peak_duty"), number(pwm, "clamped_samples"), number(pwm, "safe_state_samples"));
+  }
+  if (metrics.contains("field_sensors")) {
+    const auto& sensors = metrics["field_sensors"];
+    text += fmt::format("  field sensors: {:.0f} samples, {:.0f} saturated, {:.0f} dropouts\n",
+                        number(sensors, "samples"), number(sensors, "saturated_readings"),
+                        number(sensors, "dropout_readings"));
+  }
   if (metrics.contains("coils")) {
     const auto& coils = metrics["coils"];
     text += fmt::format("  coils: energy {:.3f} J, peak current {:.3f} A, RMS current {:.3f} A",

@@ -170,3 +170,51 @@ TEST(EmbeddedIdl, SelfContainedTextInlinesIncludesOnce) {
 
 }  // namespace
 }  // namespace maglev::runtime
+
+namespace maglev::runtime {
+namespace {
+
+TEST(SignalCodec, MaggySignalsSurviveCdrBytesUnchanged) {
+  const Stamp stamp{3, 250, 50'000'000};
+  Stamp got;
+  std::vector<std::uint8_t> bytes;
+  MagnetTruth truth;
+  for (std::size_t i = 0; i < 12; ++i) truth.state[i] = 0.001 * static_cast<double>(i + 1);
+  truth.force_n = {0.1, -0.2, 0.75};
+  truth.torque_nm = {1e-4, 2e-4, 0};
+  truth.solenoid_current_a = {0.5, -0.5, 0.25, -0.25};
+  truth.field_t = {Vec3{1e-3, 2e-3, 3e-3}, Vec3{4e-3, 5e-3, 6e-3}, Vec3{7e-3, 8e-3, 9e-3}};
+  truth.field_sensor_count = 3;
+  const MagnetTruth truth_back = round_trip(truth, stamp, got, bytes);
+  EXPECT_EQ(truth_back.state, truth.state);
+  EXPECT_EQ(truth_back.force_n, truth.force_n);
+  EXPECT_EQ(truth_back.field_t, truth.field_t);
+  EXPECT_EQ(truth_back.field_sensor_count, 3u);
+  EXPECT_EQ(got.step, 250u);
+
+  FieldReadings field;
+  field.field_t = truth.field_t;
+  field.status = {0, field_status::kSaturated, field_status::kDropout};
+  field.sensor_count = 3;
+  const FieldReadings field_back = round_trip(field, stamp, got, bytes);
+  EXPECT_EQ(field_back.field_t, field.field_t);
+  EXPECT_EQ(field_back.status, field.status);
+
+  PwmDuties pwm;
+  pwm.duty = {4096, -4096, 123, -1};
+  pwm.status = pwm_status::kClamped;
+  const PwmDuties pwm_back = round_trip(pwm, stamp, got, bytes);
+  EXPECT_EQ(pwm_back.duty, pwm.duty);
+  EXPECT_EQ(pwm_back.status, pwm.status);
+
+  SolenoidCurrents currents;
+  currents.current_a = {1.1, -1.1, 0, 0.5};
+  currents.voltage_v = {12, -12, 0, 6};
+  currents.power_w = 3.5;
+  const SolenoidCurrents currents_back = round_trip(currents, stamp, got, bytes);
+  EXPECT_EQ(currents_back.current_a, currents.current_a);
+  EXPECT_EQ(currents_back.power_w, 3.5);
+}
+
+}  // namespace
+}  // namespace maglev::runtime

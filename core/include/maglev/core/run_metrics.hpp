@@ -48,6 +48,30 @@ class RunObserver {
     std::array<std::vector<double>, kPoles> gap;
   };
   Series bogie_;
+  struct MagnetSeries {
+    std::vector<double> t;
+    std::array<std::vector<double>, 6> pose;  // x, y, z, ψ, θ, φ
+    double peak_force_n = 0.0;
+  } magnet_;
+  struct SolenoidStats {
+    std::uint64_t samples = 0;
+    double energy_j = 0.0;
+    double peak_current_a = 0.0;
+    double sum_sq_current = 0.0;
+    double peak_power_w = 0.0;
+    std::uint64_t limited = 0;
+  } solenoids_;
+  struct FieldStats {
+    std::uint64_t samples = 0;
+    std::uint64_t saturated = 0;
+    std::uint64_t dropouts = 0;
+  } fields_;
+  struct PwmStats {
+    std::uint64_t samples = 0;
+    std::int32_t peak_duty = 0;
+    std::uint64_t clamped = 0;
+    std::uint64_t safe_state = 0;
+  } pwm_;
   struct CoilStats {
     std::uint64_t samples = 0;
     double energy_j = 0.0;
