@@ -291,19 +291,23 @@ int main(int argc, char** argv) {
       const auto recording = std::filesystem::temp_directory_path() / fmt::format("maglev-bench-{}.mcap", getpid());
       const std::string text = replace_field(timed, "window_steps", "64");
       const auto without = run_scenario(text, "norec", false, domain + 3);
-      const auto with = run_scenario(text, "rec", false, domain + 4, {"--record", recording.string()});
       const double a = without["steps_per_s"].get<double>();
-      const double b = with["steps_per_s"].get<double>();
-      const auto bytes = std::filesystem::file_size(recording);
-      const double messages = with["metrics"]["recording"]["messages"].get<double>();
-      std::printf("recorder, window 64: %.0f steps/s without, %.0f with = %.1f %% slower; %.0f messages, "
-                  "%.1f bytes/message on disk (zstd)   [digests %s %s]\n",
-                  a, b, 100.0 * (a - b) / a, messages, static_cast<double>(bytes) / messages,
-                  without["digest"].get<std::string>().c_str(), with["digest"].get<std::string>().c_str());
-      report["recorder"] = {{"window_steps", 64}, {"steps_per_s_without", a}, {"steps_per_s_with", b},
-                            {"cost_pct", 100.0 * (a - b) / a}, {"messages", messages},
-                            {"bytes", bytes}};
-      std::filesystem::remove(recording);
+      for (const std::string transport : {"BATCHED", "PER_TOPIC"}) {
+        const std::string recorded = text + "record { path: \"" + recording.string() + "\" transport: " +
+                                     transport + " }\n";
+        const auto with = run_scenario(recorded, "rec", false, domain + 4);
+        const double b = with["steps_per_s"].get<double>();
+        const auto bytes = std::filesystem::file_size(recording);
+        const double messages = with["metrics"]["recording"]["messages"].get<double>();
+        std::printf("recorder (%s), window 64: %.0f steps/s without, %.0f with = %.1f %% slower; %.0f messages, "
+                    "%.1f bytes/message on disk (zstd)   [digests %s %s]\n",
+                    transport.c_str(), a, b, 100.0 * (a - b) / a, messages, static_cast<double>(bytes) / messages,
+                    without["digest"].get<std::string>().c_str(), with["digest"].get<std::string>().c_str());
+        report["recorder"][transport] = {{"window_steps", 64}, {"steps_per_s_without", a}, {"steps_per_s_with", b},
+                                         {"cost_pct", 100.0 * (a - b) / a}, {"messages", messages},
+                                         {"bytes", bytes}};
+        std::filesystem::remove(recording);
+      }
     }
     const auto fused = run_scenario(timed, "fused", true, domain + 2);
     std::printf("fused runner: %.0f steps/s (%.2f us/step)   [digest %s]\n",

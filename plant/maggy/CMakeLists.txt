@@ -18,8 +18,10 @@ target_compile_options(maglev_maggy PRIVATE -O3 -fno-math-errno -ffp-contract=fa
 # alignment to the SSE2 default so code built with and without -march=native (AVX/AVX-512
 # would raise it to 32/64 bytes) can exchange Eigen objects.
 target_compile_definitions(maglev_maggy PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+# -march=native stays inside this library (its field kernels are what needs it); consumers
+# build for the baseline ISA, and the pinned alignment above keeps Eigen layouts identical.
 if(MAGLEV_NATIVE)
-  target_compile_options(maglev_maggy PUBLIC -march=native)
+  target_compile_options(maglev_maggy PRIVATE -march=native)
 endif()
 # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsics when
 # Eigen's solvers are inlined with -march=native; every target of this folder turns that

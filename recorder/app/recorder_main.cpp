@@ -10,6 +10,11 @@
 // readable and `maglev-rec recover` rebuilds the index.
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <nlohmann/json.hpp>
+
+#include <map>
+#include <set>
+
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <spdlog/spdlog.h>
 
 #include "maglev/launcher/recording_setup.hpp"
@@ -21,6 +26,7 @@
 #include "maglev/runtime/process.hpp"
 #include "maglev/runtime/raw_cdr_type.hpp"
 #include "maglev/scenario/scenario.hpp"
+#include "maglev_commonPubSubTypes.h"
 
 namespace {
 
@@ -39,13 +45,25 @@ class RecorderTask final : public runtime::LockstepTask {
         writer_(launcher::record_options(*settings.record), info_) {
     dds_ = std::make_unique<runtime::DdsContext>(scenario::kRecorderName, settings.domain_id,
                                                  settings.run_id, settings.qos_file);
-    for (std::size_t t = 0; t < info_.topics.size(); ++t) {
-      listeners_.push_back(std::make_unique<Listener>(*this, t));
-      const auto& topic = info_.topics[t];
-      readers_.emplace_back(topic.topic,
-                            dds_->create_reader(dds_->topic(topic.topic, runtime::raw_type_support(topic.type_name)),
-                                                runtime::kDataReaderProfile, listeners_.back().get(),
+    for (std::size_t t = 0; t < info_.topics.size(); ++t) topic_index_[info_.topics[t].topic] = t;
+    if (settings.record->batched) {
+      // Every producer hands over what it published, one message per half window.
+      readers_.emplace_back(scenario::kRecordBatchTopic,
+                            dds_->create_reader(dds_->topic(scenario::kRecordBatchTopic,
+                                                            TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
+                                                runtime::kDataReaderProfile, &batch_listener_,
                                                 StatusMask::data_available()));
+      for (const auto& participant : plan.participants)
+        if (!participant.outputs.empty()) producers_.insert(participant.name);
+    } else {
+      for (std::size_t t = 0; t < info_.topics.size(); ++t) {
+        listeners_.push_back(std::make_unique<Listener>(*this, t));
+        const auto& topic = info_.topics[t];
+        readers_.emplace_back(topic.topic,
+                              dds_->create_reader(dds_->topic(topic.topic, runtime::raw_type_support(topic.type_name)),
+                                                  runtime::kDataReaderProfile, listeners_.back().get(),
+                                                  StatusMask::data_available()));
+      }
     }
     const auto lockstep = scenario::effective_lockstep(loaded.scenario);
     session_ = std::make_unique<runtime::LockstepSession>(
@@ -58,7 +76,18 @@ class RecorderTask final : public runtime::LockstepTask {
 
   int run() { return session_->run(); }
 
-  std::string unmatched_connections() override { return runtime::describe_unmatched({}, {}, readers_); }
+  std::string unmatched_connections() override {
+    std::string missing = runtime::describe_unmatched({}, {}, readers_);
+    if (!producers_.empty()) {
+      // One batch writer per producer must have matched.
+      SubscriptionMatchedStatus status;
+      readers_.front().second->get_subscription_matched_status(status);
+      if (static_cast<std::size_t>(status.current_count) < producers_.size())
+        missing += (missing.empty() ? "" : "; ") + std::string("sample batches ") +
+                   std::to_string(status.current_count) + "/" + std::to_string(producers_.size());
+    }
+    return missing;
+  }
   void grant_through(std::int64_t) override {}  // a sink: it never waits for the clock
   std::int64_t completed_step() const override { return order_.complete_through(); }
   bool finished() const override { return order_.complete_through() >= order_.final_step(); }
@@ -94,6 +123,43 @@ class RecorderTask final : public runtime::LockstepTask {
     std::size_t topic_;
   };
 
+  class BatchListener final : public DataReaderListener {
+   public:
+    explicit BatchListener(RecorderTask& task) : task_(task) {}
+    void on_data_available(DataReader* reader) override {
+      control::SampleBatch batch;
+      SampleInfo info;
+      while (reader->take_next_sample(&batch, &info) == ReturnCode_t::RETCODE_OK)
+        if (info.valid_data) task_.on_batch(batch);
+    }
+
+   private:
+    RecorderTask& task_;
+  };
+
+  void on_batch(control::SampleBatch& batch) {
+    const std::uint64_t received = recording::wall_clock_ns();
+    session_->update([&] {
+      if (batch.run_id() != run_id_)
+        throw std::runtime_error("sample batch from " + batch.participant() + " carries run id " +
+                                 std::to_string(batch.run_id()) + ", expected " + std::to_string(run_id_));
+      for (auto& sample : batch.samples()) {
+        const auto topic = topic_index_.find(sample.topic());
+        if (topic == topic_index_.end())
+          throw std::runtime_error(batch.participant() + " published on topic " + sample.topic() +
+                                   ", which the scenario does not record");
+        order_.push(topic->second, sample.step(), sample.sim_time_ns(), std::move(sample.cdr()), received);
+      }
+      write_complete_steps();
+    });
+  }
+
+  void write_complete_steps() {
+    order_.drain([&](std::size_t t, std::uint64_t step, std::int64_t time_ns, std::span<const std::uint8_t> cdr,
+                     std::uint64_t publish_ns) { writer_.write(t, step, time_ns, cdr, publish_ns); });
+    writer_.flush_if_due();
+  }
+
   static std::vector<std::uint32_t> periods(const recording::RecordingInfo& info) {
     std::vector<std::uint32_t> out;
     for (const auto& topic : info.topics) out.push_back(topic.period_steps);
@@ -107,11 +173,7 @@ class RecorderTask final : public runtime::LockstepTask {
         throw std::runtime_error("topic " + info_.topics[topic].topic + " carries run id " +
                                  std::to_string(stamp.run_id) + ", expected " + std::to_string(run_id_));
       order_.push(topic, stamp.step, stamp.sim_time_ns, std::move(bytes), received);
-      order_.drain([&](std::size_t t, std::uint64_t step, std::int64_t time_ns,
-                       std::span<const std::uint8_t> cdr, std::uint64_t publish_ns) {
-        writer_.write(t, step, time_ns, cdr, publish_ns);
-      });
-      writer_.flush_if_due();
+      write_complete_steps();
     });
   }
 
@@ -120,6 +182,9 @@ class RecorderTask final : public runtime::LockstepTask {
   recording::StepOrder order_;
   recording::RecordingWriter writer_;
   std::vector<std::unique_ptr<Listener>> listeners_;
+  BatchListener batch_listener_{*this};
+  std::map<std::string, std::size_t> topic_index_;
+  std::set<std::string> producers_;
   std::vector<std::pair<std::string, DataReader*>> readers_;
   std::unique_ptr<runtime::DdsContext> dds_;
   std::unique_ptr<runtime::LockstepSession> session_;

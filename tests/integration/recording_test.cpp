@@ -147,6 +147,23 @@ TEST(Recording, TwoRunsGiveIdenticalRecordingsButForWallClockFields) {
   for (const auto& topic : report["topics"]) EXPECT_GT(topic["samples_compared"].get<int>(), 0);
 }
 
+TEST(Recording, PerTopicRecordingEqualsBatchedRecording) {
+  const auto& run = recorded_run();
+  TempDir dir;
+  const auto per_topic = dir.path("per_topic.mcap");
+  std::string text = read_file(run.scenario_file);
+  text += "record { path: \"" + per_topic.string() + "\" transport: PER_TOPIC }\n";
+  const auto file = dir.write("per_topic.pbtxt", text);
+  const auto r = run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(test_domain(27)),
+                              "--summary-json", dir.path("s.json").string()},
+                             seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(dir.path("s.json"))["digest"], run.summary["digest"]);
+  const auto d = run_command({bin("maglev-rec"), "diff", run.recording.string(), per_topic.string()}, seconds(60));
+  EXPECT_EQ(d.exit_code, 0) << d.out;
+  EXPECT_EQ(read_json(dir.path("s.json"))["metrics"]["recording"]["messages"], 28600);
+}
+
 TEST(Recording, ExportWritesOneColumnPerFieldWithUnits) {
   const auto& run = recorded_run();
   TempDir dir;

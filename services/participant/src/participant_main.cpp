@@ -57,6 +57,7 @@ int participant_main(int argc, char** argv, std::string_view program,
     host.window_steps = lockstep.window_steps;
     host.ready_timeout_s = lockstep.ready_timeout_s;
     host.stall_timeout_s = lockstep.stall_timeout_s;
+    host.record_batches = settings.record && settings.record->batched;
 
     auto component = scenario::make_component(loaded, name);
     spdlog::debug("{} ({}) on domain {}, run {}, period {} steps", name, me.kind,

@@ -37,6 +37,7 @@ RunSettings run_settings(const runtime::CommandLine& args,
     }
     record.chunk_size_bytes = block.chunk_size_bytes();
     record.flush_interval_s = block.flush_interval_s();
+    record.batched = block.transport() == maglev::scenario::Record::BATCHED;
     settings.record = record;
   }
   return settings;
@@ -44,7 +45,7 @@ RunSettings run_settings(const runtime::CommandLine& args,
 
 scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,
                                       const RunSettings& settings) {
-  return settings.record ? scenario::with_recorder(loaded.plan) : loaded.plan;
+  return settings.record ? scenario::with_recorder(loaded.plan, settings.record->batched) : loaded.plan;
 }
 
 }  // namespace maglev::participant

@@ -85,6 +85,7 @@ void LockstepSession::after_change_locked() {
   if (task_.finished()) {
     if (!done_reported_) {
       done_reported_ = true;
+      task_.before_report();
       report_locked(control::DONE, "finished");
       changed_.notify_all();
     }
@@ -93,6 +94,7 @@ void LockstepSession::after_change_locked() {
   // Twice per window, and whenever blocked on the grant, so the clock can always extend the
   // window (no deadlock) while few status messages are sent.
   if (completed > last_reported_ && (completed >= next_report_at_ || task_.blocked_on_grant())) {
+    task_.before_report();
     report_locked(control::RUNNING, "");
     next_report_at_ = completed + report_interval_;
   }

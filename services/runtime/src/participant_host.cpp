@@ -10,6 +10,7 @@
 #include "maglev/runtime/dds_context.hpp"
 #include "maglev/runtime/lockstep_session.hpp"
 #include "maglev/runtime/signal_codec.hpp"
+#include "maglev_commonPubSubTypes.h"
 
 namespace maglev::runtime {
 
@@ -50,7 +51,14 @@ class ParticipantHost::Impl final : public LockstepTask {
   int run() { return session_->run(); }
 
   std::string unmatched_connections() override {
-    return describe_unmatched(writers_, options_.expected_readers, readers_);
+    auto writers = writers_;
+    auto expected = options_.expected_readers;
+    expected.resize(writers.size(), 0);
+    if (batch_writer_ != nullptr) {
+      writers.emplace_back(kRecordBatchTopicName, batch_writer_);
+      expected.push_back(1);  // the recorder
+    }
+    return describe_unmatched(writers, expected, readers_);
   }
   void grant_through(std::int64_t step) override {
     engine_.grant_through(step);
@@ -62,6 +70,13 @@ class ParticipantHost::Impl final : public LockstepTask {
   std::string waiting_for() const override { return engine_.waiting_for(); }
   std::uint64_t digest() const override { return digest_.value(); }
   std::uint64_t samples_published() const override { return samples_published_; }
+  void before_report() override {
+    if (batch_writer_ == nullptr) return;
+    batch_.through_step(engine_.completed_step());
+    if (!batch_writer_->write(&batch_))
+      throw std::runtime_error("DDS write of the recorder's sample batch failed");
+    batch_.samples().clear();
+  }
   std::string summary_json() const override { return observer_.partial().dump(); }
   void on_end(RunEnd how, const std::string&) override {
     if (how == RunEnd::kComplete)
@@ -122,6 +137,9 @@ class ParticipantHost::Impl final : public LockstepTask {
   std::vector<std::pair<std::string, DataReader*>> readers_;
   std::unique_ptr<DdsContext> dds_;
   std::unique_ptr<LockstepSession> session_;
+  DataWriter* batch_writer_ = nullptr;
+  control::SampleBatch batch_;
+  static constexpr const char* kRecordBatchTopicName = "maglev/record/batch";
 };
 
 ParticipantHost::Impl::Impl(Component& component, HostOptions options)
@@ -148,6 +166,14 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
                                               kDataReaderProfile, listeners_.back().get(),
                                               StatusMask::data_available()));
   }
+  if (options_.record_batches && !component_.outputs().empty()) {
+    batch_.participant(options_.name);
+    batch_.run_id(options_.run_id);
+    batch_writer_ = dds_->create_writer(
+        dds_->topic(kRecordBatchTopicName,
+                    TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
+        kDataWriterProfile);
+  }
   session_ = std::make_unique<LockstepSession>(
       *dds_,
       SessionOptions{options_.name, options_.run_id, options_.window_steps, options_.ready_timeout_s,
@@ -164,6 +190,14 @@ void ParticipantHost::Impl::publish(std::size_t output_index, const StepContext&
   digest_.add(channel.bytes);
   ++samples_published_;
   observer_.observe(ctx.time_ns, ctx.period_ns, value);
+  if (batch_writer_ != nullptr) {
+    control::RecordedSample recorded;
+    recorded.topic(component_.outputs()[output_index].topic);
+    recorded.step(ctx.step);
+    recorded.sim_time_ns(ctx.time_ns);
+    recorded.cdr(channel.bytes);
+    batch_.samples().push_back(std::move(recorded));
+  }
   if (!channel.writer->write(channel.sample.get()))
     throw std::runtime_error("DDS write failed on topic " + component_.outputs()[output_index].topic +
                              " at step " + std::to_string(ctx.step));

@@ -252,7 +252,7 @@ ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,
 }
 
 }  // namespace detail
-ScenarioPlan with_recorder(ScenarioPlan plan) {
+ScenarioPlan with_recorder(ScenarioPlan plan, bool batched) {
   if (plan.index_of(kRecorderName) < plan.participants.size()) return plan;
   ParticipantPlan recorder;
   recorder.name = kRecorderName;
@@ -262,7 +262,7 @@ ScenarioPlan with_recorder(ScenarioPlan plan) {
   for (const auto& participant : plan.participants)
     for (const auto& output : participant.outputs) {
       recorder.inputs.push_back({output.topic, output.signal_index, maglev::Feedthrough::kDirect});
-      plan.consumers_of_topic[output.topic].push_back(kRecorderName);
+      if (!batched) plan.consumers_of_topic[output.topic].push_back(kRecorderName);
     }
   plan.participants.push_back(std::move(recorder));
   // A sink: last in the order, it feeds nobody.

@@ -138,7 +138,9 @@ TEST(FieldSensor, DropoutsHoldTheLastValueAtTheConfiguredRate) {
     const FieldSample s = sensor.sample({b, 0.0, 0.0}, kPeriodS);
     if (s.status & field_status::kDropout) {
       ++dropouts;
-      if (k > 0) EXPECT_DOUBLE_EQ(s.field_t[0], previous);
+      if (k > 0) {
+        EXPECT_DOUBLE_EQ(s.field_t[0], previous);
+      }
     } else {
       EXPECT_DOUBLE_EQ(s.field_t[0], b);
     }

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "maglev/core/signals.hpp"
 #include "maglev/field_sensors/field_sensor.hpp"
 #include "maglev/maggy/equilibrium.hpp"
 #include "maglev/maggy/maggy_parameters.hpp"
@@ -90,7 +91,10 @@ void validate(const DesignOptions& options);
 // The linear design model at the equilibrium (deviation coordinates), before any gain.
 struct DesignModel {
   maggy::VerticalEquilibrium equilibrium;
-  maggy::Linearisation plant;     // the 12-state linearisation (inputs: solenoid currents)
+  // The 12-state linearisation (inputs: solenoid currents), seed Eq. (5) order.
+  Eigen::Matrix<double, 12, 12> plant_a;
+  Eigen::Matrix<double, 12, 4> plant_b;
+  std::vector<std::complex<double>> plant_eigenvalues;
   Matrix a_continuous;            // 14×14: [[A_m, B_m], [0, −R/L]]
   Matrix b_continuous;            // 14×4:  [[0], [V_s/(4096 L)]]
   Matrix a;                       // Φ = e^{A h}

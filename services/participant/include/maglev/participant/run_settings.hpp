@@ -18,6 +18,7 @@ struct RecordSettings {
   std::string compression = "zstd";  // "zstd", "lz4" or "" (none)
   std::uint32_t chunk_size_bytes = 1 << 20;
   double flush_interval_s = 1.0;
+  bool batched = true;  // producers hand their samples over in batches (Record.transport)
 };
 
 struct RunSettings {

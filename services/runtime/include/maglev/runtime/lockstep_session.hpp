@@ -32,6 +32,9 @@ class LockstepTask {
   virtual std::uint64_t digest() const { return 0; }
   virtual std::uint64_t samples_published() const { return 0; }
   virtual std::string summary_json() const { return {}; }
+  // Called just before each progress report: what the task reports as complete must have
+  // left it (the recorder's batches).
+  virtual void before_report() {}
   // The run ended (for any reason): close files, go to a safe state. Called once.
   virtual void on_end(RunEnd /*how*/, const std::string& /*why*/) {}
 };

@@ -30,6 +30,8 @@ struct HostOptions {
   std::uint32_t window_steps = 64;            // the clock's window; progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
+  // The run is recorded with batches: hand every published sample to the recorder.
+  bool record_batches = false;
 };
 
 // Exit codes of participant processes (and of the clock).

@@ -43,9 +43,14 @@ struct ScenarioPlan {
 // The recorder's reserved participant name; it subscribes to every topic of the run.
 inline constexpr const char* kRecorderName = "recorder";
 
-// The plan with the recorder added: it consumes every topic (so every writer waits for it
-// before step 0) and runs every base step. Idempotent.
-ScenarioPlan with_recorder(ScenarioPlan plan);
+// The plan with the recorder added: it records every topic and runs every base step.
+// Per-topic recording: it also consumes every topic (so every writer waits for its reader
+// before step 0). Batched recording: it reads the participants' sample batches instead, and
+// the data writers do not wait for it. Idempotent.
+ScenarioPlan with_recorder(ScenarioPlan plan, bool batched = true);
+
+// The topic on which participants hand their published samples to the recorder.
+inline constexpr const char* kRecordBatchTopic = "maglev/record/batch";
 
 // Direct-feedthrough graph: an edge p -> c when c reads, with Feedthrough::kDirect, a topic p
 // publishes. Returns the participant indices of one cycle in edge order (the first repeated

@@ -1,0 +1,32 @@
+#pragma once
+// The rig's 3-axis field sensors (up to maglev::kFieldSensors) as one component: reads the
+// true field at the sensor positions from the plant's MagnetTruth (every source: base
+// magnets, solenoids, the levitating magnet) and publishes FieldReadings with status flags.
+
+#include <array>
+#include <cstdint>
+
+#include "maglev/core/component.hpp"
+#include "maglev/field_sensors/field_sensor.hpp"
+
+namespace maglev::field_sensors {
+
+struct FieldSensorArrayConfig {
+  std::array<FieldSensorParameters, kFieldSensors> sensors{};
+  std::uint64_t seed = 0;  // stream seed; sensor i uses derive_seed(seed, "field", i)
+};
+
+// Input MagnetTruth on maggy/truth (direct feedthrough); output FieldReadings on maggy/field.
+// sensor_count follows the truth's field_sensor_count; only those sensors draw.
+class FieldSensorArray final : public Component {
+ public:
+  explicit FieldSensorArray(const FieldSensorArrayConfig& config);
+  void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
+
+ private:
+  std::array<FieldSensor, kFieldSensors> sensors_;
+  InputPort<MagnetTruth> truth_in_;
+  OutputPort<FieldReadings> field_out_;
+};
+
+}  // namespace maglev::field_sensors

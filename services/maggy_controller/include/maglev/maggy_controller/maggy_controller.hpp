@@ -1,0 +1,99 @@
+#pragma once
+// The Maggy rig's controller: a steady-state Kalman filter on the field sensors (linearised
+// measurement model, the solenoids' own field compensated) and an LQR state feedback, both
+// from a ControllerDesign file (design.hpp). It knows nothing else about the plant.
+//
+// Per period k (the lockstep's output phase):
+//   predict   ξ̂⁻_k = A ξ̂_{k−1} + B (p_{k−1} − u0)       p = the duty actually applied
+//             (coil currents clipped at the driver's limit, which the linear model lacks)
+//   update    ξ̂_k = ξ̂⁻_k + M (y_k − y0 − C ξ̂⁻_k − D_prev (p_{k−1} − u0))
+//             skipped (predict only) when any sensor reports a dropout or saturation
+//   command   c_k = u0 − K [ξ̂_k; c_{k−1} − u0; …; c_{k−D} − u0], rounded, clamped to ±4096
+//   publish   p_k = c_{k−D} (u0 for k < D)
+// (ξ̂ in deviations from x0.) In full-state mode the mechanical states come from MagnetTruth
+// instead (a test mode: the rig has no such signal) and the coil currents from the same
+// prediction.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <optional>
+
+#include "maglev/core/component.hpp"
+#include "maglev/maggy_controller/design.hpp"
+
+namespace maglev::maggy_controller {
+
+enum class EstimatorMode {
+  kFieldSensors,  // the rig: field readings only
+  kFullState,     // tests: the plant's true state (MagnetTruth) for x, y, z, ψ, θ and rates
+};
+
+struct MaggyControllerConfig {
+  ControllerDesign design;
+  EstimatorMode mode = EstimatorMode::kFieldSensors;
+  // Start the estimate from a least-squares fit of the position states to the first usable
+  // reading (x̂ = x0 + C_p⁺(y − ŷ)) instead of the equilibrium.
+  bool initialise_from_first_reading = true;
+};
+
+// The control law without the component wrapper.
+class MaggyControlLaw {
+ public:
+  explicit MaggyControlLaw(const MaggyControllerConfig& config);
+
+  // One period from field readings: the duties to publish now (after the delay line).
+  PwmDuties update(const FieldReadings& readings);
+  // One period from the true state (full-state mode).
+  PwmDuties update_full_state(const MagnetTruth& truth);
+
+  // Estimated design state ξ̂ (absolute: x0 + deviation), after the last update.
+  Eigen::VectorXd estimate() const { return design_.x0 + estimate_; }
+  // The last innovation y − ŷ (T); zero when the update was skipped.
+  const Eigen::VectorXd& innovation() const { return innovation_; }
+  bool last_update_used_measurement() const { return used_measurement_; }
+  std::uint64_t skipped_updates() const { return skipped_updates_; }
+  const ControllerDesign& design() const { return design_; }
+
+ private:
+  void predict();
+  PwmDuties command();
+  void initialise_from(const Eigen::VectorXd& y);
+
+  ControllerDesign design_;
+  bool initialise_from_first_reading_ = true;
+  Eigen::Index n_ = 0;
+  Eigen::Index ny_ = 0;
+  Matrix position_fit_;            // C_p⁺ (5 × ny): least squares on the position columns
+  Eigen::VectorXd estimate_;       // ξ̂ − x0
+  Eigen::VectorXd predicted_;      // scratch
+  Eigen::VectorXd measurement_;    // scratch
+  Eigen::VectorXd innovation_;
+  Eigen::VectorXd feedback_state_;  // [ξ̂; c − u0 history]
+  Eigen::VectorXd applied_;        // p_{k−1} − u0
+  // The last D commands c_{k−D} … c_{k−1} (oldest first), waiting out the delay; also the
+  // LQR's delay-chain states.
+  std::deque<PwmDuties> publish_line_;
+  bool started_ = false;
+  bool initialised_ = false;
+  bool used_measurement_ = false;
+  std::uint64_t skipped_updates_ = 0;
+};
+
+// Inputs: FieldReadings on maggy/field (direct feedthrough) and, in full-state mode,
+// MagnetTruth on maggy/truth (direct feedthrough). Output: PwmDuties on maggy/pwm_command.
+class MaggyController final : public Component {
+ public:
+  explicit MaggyController(const MaggyControllerConfig& config);
+  void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
+  const MaggyControlLaw& law() const { return law_; }
+
+ private:
+  MaggyControlLaw law_;
+  EstimatorMode mode_;
+  InputPort<FieldReadings> field_in_;
+  std::optional<InputPort<MagnetTruth>> truth_in_;
+  OutputPort<PwmDuties> duty_out_;
+};
+
+}  // namespace maglev::maggy_controller

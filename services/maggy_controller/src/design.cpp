@@ -1,0 +1,354 @@
+#include "maglev/maggy_controller/design.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "maglev/maggy/maggy_model.hpp"
+#include "plant_linearisation.hpp"
+
+namespace maglev::maggy_controller {
+namespace {
+
+using maggy::MaggyModel;
+using maggy::MagnetState;
+
+void require_positive(double value, const std::string& what) {
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw std::invalid_argument("controller design: " + what + " must be finite and > 0");
+}
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+// The equilibrium the plant starts from (MaggyPlant's rule): the lowest stable-in-z height
+// with zero currents, or the stable one nearest the requested height.
+maggy::VerticalEquilibrium choose_equilibrium(const MaggyModel& model,
+                                              const std::optional<double>& near_z_m) {
+  const auto equilibria = maggy::find_vertical_equilibria(model, maggy::SolenoidCurrents{});
+  const maggy::VerticalEquilibrium* best = nullptr;
+  for (const auto& e : equilibria) {
+    if (!e.stable_in_z) continue;
+    if (best == nullptr) best = &e;
+    if (near_z_m && std::abs(e.z_m - *near_z_m) < std::abs(best->z_m - *near_z_m)) best = &e;
+  }
+  if (best == nullptr)
+    throw std::runtime_error(
+        "controller design: no height between the base and 0.5 m where the magnet floats "
+        "stably in z with zero solenoid currents (" +
+        std::to_string(equilibria.size()) + " equilibria, none stable in z)");
+  return *best;
+}
+
+std::vector<std::complex<double>> eigenvalues_of(const Matrix& m) {
+  const Eigen::VectorXcd values = m.eigenvalues();
+  return {values.data(), values.data() + values.size()};
+}
+
+double largest_modulus(const std::vector<std::complex<double>>& values) {
+  double largest = 0.0;
+  for (const auto& v : values) largest = std::max(largest, std::abs(v));
+  return largest;
+}
+
+// Bryson maxima of the 14 design states, in state order.
+Eigen::VectorXd state_maxima(const LqrWeights& w) {
+  Eigen::VectorXd s(kDesignStates);
+  s << w.lateral_m, w.lateral_m, w.height_m, w.angle_rad, w.angle_rad, w.velocity_m_s,
+      w.velocity_m_s, w.velocity_m_s, w.angle_rate_rad_s, w.angle_rate_rad_s, w.current_a,
+      w.current_a, w.current_a, w.current_a;
+  return s;
+}
+
+}  // namespace
+
+std::string_view to_string(SolenoidFieldTiming value) {
+  return value == SolenoidFieldTiming::kPreviousStepMean ? "previous_step_mean" : "instantaneous";
+}
+
+void validate(const DesignOptions& o) {
+  require_positive(o.sample_rate_hz, "sample_rate_hz");
+  require_positive(o.supply_v, "supply_v");
+  require_positive(o.current_limit_a, "current_limit_a");
+  if (o.compute_delay_samples > 16)
+    throw std::invalid_argument("controller design: compute_delay_samples must be <= 16");
+  if (o.equilibrium_z_m) require_positive(*o.equilibrium_z_m, "equilibrium_z_m");
+  const LqrWeights& w = o.lqr;
+  const std::array<std::pair<double, const char*>, 7> weights{{{w.lateral_m, "lqr.lateral_m"},
+                                                                 {w.height_m, "lqr.height_m"},
+                                                                 {w.angle_rad, "lqr.angle_rad"},
+                                                                 {w.velocity_m_s, "lqr.velocity_m_s"},
+                                                                 {w.angle_rate_rad_s, "lqr.angle_rate_rad_s"},
+                                                                 {w.current_a, "lqr.current_a"},
+                                                                 {w.duty, "lqr.duty"}}};
+  for (const auto& [value, name] : weights) require_positive(value, name);
+  const EstimatorNoise& e = o.estimator;
+  require_positive(e.acceleration_m_s2_per_sqrt_hz, "estimator.acceleration_m_s2_per_sqrt_hz");
+  require_positive(e.angular_acceleration_rad_s2_per_sqrt_hz,
+                   "estimator.angular_acceleration_rad_s2_per_sqrt_hz");
+  require_positive(e.current_rate_a_s_per_sqrt_hz, "estimator.current_rate_a_s_per_sqrt_hz");
+  if (!(e.measurement_std_t >= 0.0) || !std::isfinite(e.measurement_std_t))
+    throw std::invalid_argument("controller design: estimator.measurement_std_t must be >= 0");
+  field_sensors::validate(o.sensor);
+}
+
+Eigen::VectorXd sensor_field(const MaggyModel& model, const std::vector<Eigen::Vector3d>& sensors,
+                             const MagnetState& state, const maggy::SolenoidCurrents& currents_a) {
+  Eigen::VectorXd y(3 * static_cast<Eigen::Index>(sensors.size()));
+  for (std::size_t s = 0; s < sensors.size(); ++s)
+    y.segment<3>(3 * static_cast<Eigen::Index>(s)) =
+        model.sources().field_at(sensors[s], currents_a) + model.magnet_field_at(state, sensors[s]);
+  return y;
+}
+
+Discretisation delay_augmented(const Matrix& a, const Matrix& b, std::uint32_t delay) {
+  const Eigen::Index n = a.rows();
+  const Eigen::Index m = b.cols();
+  const Eigen::Index d = static_cast<Eigen::Index>(delay);
+  if (d == 0) return {a, b};
+  // [ξ; c_{k−1}; …; c_{k−D}]_{k+1} = [A ξ + B c_{k−D}; c_k; c_{k−1}; …; c_{k−D+1}]
+  const Eigen::Index total = n + m * d;
+  Matrix ad = Matrix::Zero(total, total);
+  Matrix bd = Matrix::Zero(total, m);
+  ad.topLeftCorner(n, n) = a;
+  ad.block(0, n + m * (d - 1), n, m) = b;
+  for (Eigen::Index j = 1; j < d; ++j)
+    ad.block(n + m * j, n + m * (j - 1), m, m) = Matrix::Identity(m, m);
+  bd.block(n, 0, m, m) = Matrix::Identity(m, m);
+  return {ad, bd};
+}
+
+DesignModel build_design_model(const maggy::MaggyParameters& params,
+                               const maggy::MaggyModelOptions& model_options,
+                               const DesignOptions& options) {
+  maggy::validate(params);
+  maggy::validate(model_options);
+  validate(options);
+  const auto& sensors = params.field_sensor_positions_m;
+  if (sensors.empty() || sensors.size() > kFieldSensors)
+    throw std::invalid_argument("controller design: the parameter set must place 1 to " +
+                                std::to_string(kFieldSensors) + " field sensors, it has " +
+                                std::to_string(sensors.size()));
+
+  const MaggyModel model(params, model_options);
+  DesignModel dm;
+  dm.sample_period_s = 1.0 / options.sample_rate_hz;
+  dm.sensor_positions_m = sensors;
+  dm.equilibrium = choose_equilibrium(model, options.equilibrium_z_m);
+  const MagnetState x0 = maggy::rest_state_on_axis(dm.equilibrium.z_m);
+  const detail::PlantLinearisation plant =
+      detail::linearise_plant(model, x0, maggy::SolenoidCurrents{}, options.steps);
+  dm.plant_a = plant.a;
+  dm.plant_b = plant.b;
+  dm.plant_eigenvalues = plant.eigenvalues;
+
+  // Continuous design model: mechanics (yaw dropped) driven by the coil currents, and
+  //   L di/dt = v − R i,  v = d·V_s/4096   (each solenoid, d in counts).
+  constexpr int n = kDesignStates;
+  dm.a_continuous = Matrix::Zero(n, n);
+  dm.b_continuous = Matrix::Zero(n, kCoilStates);
+  for (int r = 0; r < kMechanicalStates; ++r) {
+    for (int c = 0; c < kMechanicalStates; ++c)
+      dm.a_continuous(r, c) = dm.plant_a(kMechanicalStateIndices[static_cast<std::size_t>(r)],
+                                         kMechanicalStateIndices[static_cast<std::size_t>(c)]);
+    for (int j = 0; j < kCoilStates; ++j)
+      dm.a_continuous(r, kMechanicalStates + j) =
+          dm.plant_b(kMechanicalStateIndices[static_cast<std::size_t>(r)], j);
+  }
+  const double volts_per_count = options.supply_v / kPwmFullScale;
+  for (int j = 0; j < kCoilStates; ++j) {
+    const auto& coil = params.solenoids[static_cast<std::size_t>(j)];
+    dm.a_continuous(kMechanicalStates + j, kMechanicalStates + j) =
+        -coil.resistance_ohm / coil.inductance_h;
+    dm.b_continuous(kMechanicalStates + j, j) = volts_per_count / coil.inductance_h;
+  }
+  const Discretisation zoh = discretise_zoh(dm.a_continuous, dm.b_continuous, dm.sample_period_s);
+  dm.a = zoh.a;
+  dm.b = zoh.b;
+
+  // Measurement model, linearised: C = ∂y/∂η by central differences (position and angle
+  // columns; the field does not depend on rates), ∂y/∂i exactly (the field is linear in the
+  // currents: one unit-current evaluation per solenoid).
+  dm.y0 = sensor_field(model, sensors, x0, maggy::SolenoidCurrents{});
+  const Eigen::Index ny = dm.y0.size();
+  Matrix c_eta = Matrix::Zero(ny, 12);
+  for (int k = 0; k < 6; ++k) {
+    const double step = k < 3 ? options.steps.position_m : options.steps.angle_rad;
+    MagnetState plus = x0;
+    MagnetState minus = x0;
+    plus.x(k) += step;
+    minus.x(k) -= step;
+    c_eta.col(k) = (sensor_field(model, sensors, plus, {}) -
+                    sensor_field(model, sensors, minus, {})) /
+                   (2.0 * step);
+  }
+  dm.field_per_amp = Matrix::Zero(ny, kCoilStates);
+  for (int j = 0; j < kCoilStates; ++j) {
+    maggy::SolenoidCurrents unit{};
+    unit[static_cast<std::size_t>(j)] = 1.0;
+    dm.field_per_amp.col(j) = sensor_field(model, sensors, x0, unit) - dm.y0;
+  }
+
+  dm.c = Matrix::Zero(ny, n);
+  dm.d_previous_duty = Matrix::Zero(ny, kCoilStates);
+  for (int r = 0; r < kMechanicalStates; ++r)
+    dm.c.col(r) = c_eta.col(kMechanicalStateIndices[static_cast<std::size_t>(r)]);
+  const double h = dm.sample_period_s;
+  for (int j = 0; j < kCoilStates; ++j) {
+    const auto& coil = params.solenoids[static_cast<std::size_t>(j)];
+    if (options.solenoid_field_timing == SolenoidFieldTiming::kInstantaneous) {
+      dm.c.col(kMechanicalStates + j) = dm.field_per_amp.col(j);
+    } else {
+      // ī_{k−1} = (m/a)·i_k + g(1 − m/a)·d_{k−1}: a = e^{−h/τ}, m = (τ/h)(1 − a), g = V/(4096R)
+      const double tau = coil.inductance_h / coil.resistance_ohm;
+      const double decay = std::exp(-h / tau);
+      const double mean_factor = -std::expm1(-h / tau) * tau / h;
+      const double amps_per_count = volts_per_count / coil.resistance_ohm;
+      dm.c.col(kMechanicalStates + j) = (mean_factor / decay) * dm.field_per_amp.col(j);
+      dm.d_previous_duty.col(j) =
+          amps_per_count * (1.0 - mean_factor / decay) * dm.field_per_amp.col(j);
+    }
+  }
+  return dm;
+}
+
+ControllerDesign design_controller(const maggy::MaggyParameters& params,
+                                   const maggy::MaggyModelOptions& model_options,
+                                   const DesignOptions& options) {
+  const DesignModel dm = build_design_model(params, model_options, options);
+  constexpr int n = kDesignStates;
+  const Eigen::Index ny = dm.c.rows();
+
+  // Scaled coordinates for conditioning: ξ = S ξ̃ (S = the Bryson maxima), d = 4096 d̃,
+  // y = σ ỹ. Then Q̃ = I, R̃ = (4096/d_max)² I, Ṽ = I.
+  const Eigen::VectorXd state_scale = state_maxima(options.lqr);
+  const double duty_scale = kPwmFullScale;
+
+  // ---- LQR on the delay-augmented model.
+  const Discretisation aug = delay_augmented(dm.a, dm.b, options.compute_delay_samples);
+  const Eigen::Index na = aug.a.rows();
+  Eigen::VectorXd aug_scale(na);
+  aug_scale.head(n) = state_scale;
+  aug_scale.tail(na - n).setConstant(duty_scale);
+  const Matrix s = aug_scale.asDiagonal();
+  const Matrix s_inv = aug_scale.cwiseInverse().asDiagonal();
+  const Matrix a_lqr = s_inv * aug.a * s;
+  const Matrix b_lqr = s_inv * aug.b * duty_scale;
+  Matrix q_lqr = Matrix::Zero(na, na);
+  q_lqr.topLeftCorner(n, n).setIdentity();  // the delayed commands are not penalised
+  const double r_weight = (duty_scale / options.lqr.duty) * (duty_scale / options.lqr.duty);
+  const Matrix r_lqr = r_weight * Matrix::Identity(kCoilStates, kCoilStates);
+  const DareSolution lqr = solve_dare_doubling(a_lqr, b_lqr, q_lqr, r_lqr);
+  const Matrix k_scaled = lqr_gain(a_lqr, b_lqr, r_lqr, lqr.x);
+
+  // ---- Kalman filter: process noise (Van Loan) on accelerations and coil current rates.
+  const double sensor_lsb_t = field_sensors::quantisation_step_t(options.sensor);
+  const double measurement_std_t =
+      options.estimator.measurement_std_t > 0.0
+          ? options.estimator.measurement_std_t
+          : std::sqrt(options.sensor.noise_std_t * options.sensor.noise_std_t +
+                      sensor_lsb_t * sensor_lsb_t / 12.0);
+  if (!(measurement_std_t > 0.0))
+    throw std::invalid_argument(
+        "controller design: the measurement noise is zero (sensor without noise and "
+        "quantisation): set estimator.measurement_std_t");
+  Matrix g = Matrix::Zero(n, 9);
+  Eigen::VectorXd intensity(9);
+  for (int k = 0; k < 3; ++k) {  // ẍ, ÿ, z̈ (design rows 5, 6, 7)
+    g(5 + k, k) = 1.0;
+    intensity(k) = options.estimator.acceleration_m_s2_per_sqrt_hz;
+  }
+  for (int k = 0; k < 2; ++k) {  // ψ̈, θ̈ (rows 8, 9)
+    g(8 + k, 3 + k) = 1.0;
+    intensity(3 + k) = options.estimator.angular_acceleration_rad_s2_per_sqrt_hz;
+  }
+  for (int j = 0; j < kCoilStates; ++j) {  // di/dt (rows 10 … 13)
+    g(kMechanicalStates + j, 5 + j) = 1.0;
+    intensity(5 + j) = options.estimator.current_rate_a_s_per_sqrt_hz;
+  }
+  const Matrix qc = intensity.cwiseAbs2().asDiagonal();
+  const Matrix w = discrete_process_noise(dm.a_continuous, g, qc, dm.sample_period_s);
+  const Matrix sx = state_scale.asDiagonal();
+  const Matrix sx_inv = state_scale.cwiseInverse().asDiagonal();
+  const Matrix a_kf = sx_inv * dm.a * sx;
+  const Matrix c_kf = dm.c * sx / measurement_std_t;
+  const Matrix w_kf = sx_inv * w * sx_inv;
+  const Matrix v_kf = Matrix::Identity(ny, ny);
+  // Dual DARE: P = A P Aᵀ − A P Cᵀ (C P Cᵀ + V)⁻¹ C P Aᵀ + W (the a-priori covariance).
+  const DareSolution kalman = solve_dare_doubling(a_kf.transpose(), c_kf.transpose(), w_kf, v_kf);
+  const Matrix p = kalman.x;
+  const Matrix m_scaled =
+      (c_kf * p * c_kf.transpose() + v_kf).ldlt().solve(c_kf * p).transpose();  // P Cᵀ(CPCᵀ+V)⁻¹
+
+  ControllerDesign d;
+  d.provenance.parameter_set = params.name;
+  d.provenance.fidelity = std::string(maggy::to_string(model_options.fidelity));
+  d.provenance.source_model = std::string(maggy::to_string(model_options.source_model));
+  d.provenance.elliptic = std::string(maggy::to_string(model_options.elliptic));
+  d.provenance.segment_rule = std::string(maggy::to_string(model_options.segment_rule));
+  d.provenance.base_field = std::string(maggy::to_string(params.base_field));
+  d.provenance.points = model_options.points;
+  d.provenance.bias_current_a = model_options.bias_current_a;
+  d.provenance.created_utc = utc_now();
+  d.provenance.tool = options.tool;
+  d.sample_period_s = dm.sample_period_s;
+  d.compute_delay_samples = options.compute_delay_samples;
+  d.mechanical_state_indices.assign(kMechanicalStateIndices.begin(), kMechanicalStateIndices.end());
+  d.state_names = {"x",        "y",         "z",   "roll", "pitch", "vx", "vy",
+                   "vz",       "roll_rate", "pitch_rate", "i1", "i2", "i3", "i4"};
+  d.sensor_count = dm.sensor_positions_m.size();
+  d.sensor_positions_m = dm.sensor_positions_m;
+  d.solenoid_field_timing = options.solenoid_field_timing;
+  d.equilibrium_z_m = dm.equilibrium.z_m;
+  d.x0 = Eigen::VectorXd::Zero(n);
+  d.x0(2) = dm.equilibrium.z_m;
+  d.u0 = Eigen::VectorXd::Zero(kCoilStates);
+  d.y0 = dm.y0;
+  d.a = dm.a;
+  d.b = dm.b;
+  d.c = dm.c;
+  d.d_previous_duty = dm.d_previous_duty;
+  d.kalman_gain = sx * m_scaled / measurement_std_t;
+  d.lqr_gain = duty_scale * k_scaled * s_inv;
+  d.duty_limit = kPwmFullScale;
+  d.current_limit_a = options.current_limit_a;
+  d.supply_v = options.supply_v;
+  for (const auto& coil : params.solenoids) {
+    d.coil_resistance_ohm.push_back(coil.resistance_ohm);
+    d.coil_inductance_h.push_back(coil.inductance_h);
+  }
+  d.measurement_std_t = measurement_std_t;
+  d.lqr = options.lqr;
+  d.estimator = options.estimator;
+
+  d.open_loop_eigenvalues = eigenvalues_of(dm.a);
+  d.closed_loop_eigenvalues = eigenvalues_of(aug.a - aug.b * d.lqr_gain);
+  const Matrix identity = Matrix::Identity(n, n);
+  d.estimator_eigenvalues = eigenvalues_of((identity - d.kalman_gain * d.c) * d.a);
+  d.lqr_dare_residual = dare_relative_residual(a_lqr, b_lqr, q_lqr, r_lqr, lqr.x);
+  d.kalman_dare_residual =
+      dare_relative_residual(a_kf.transpose(), c_kf.transpose(), w_kf, v_kf, kalman.x);
+  d.lqr_dare_iterations = lqr.iterations;
+  d.kalman_dare_iterations = kalman.iterations;
+  if (largest_modulus(d.closed_loop_eigenvalues) >= 1.0 ||
+      largest_modulus(d.estimator_eigenvalues) >= 1.0)
+    throw std::runtime_error("controller design: the closed loop or the estimator is not stable "
+                             "(largest |λ| " +
+                             std::to_string(largest_modulus(d.closed_loop_eigenvalues)) + ", " +
+                             std::to_string(largest_modulus(d.estimator_eigenvalues)) + ")");
+  return d;
+}
+
+}  // namespace maglev::maggy_controller
