@@ -98,13 +98,15 @@ class RecorderTask final : public runtime::LockstepTask {
   std::string summary_json() const override {
     return nlohmann::json{{"recording", {{"path", writer_.path().string()},
                                          {"messages", writer_.messages()},
+                                         {"missed", order_.missed()},
                                          {"bytes", writer_.bytes_written()}}}}
         .dump();
   }
   void on_end(runtime::RunEnd how, const std::string& why) override {
     const std::string reason = how == runtime::RunEnd::kComplete ? "complete" : why;
     writer_.close(reason, order_.complete_through());
-    spdlog::info("recorded {} messages to {} ({})", writer_.messages(), writer_.path().string(), reason);
+    spdlog::info("recorded {} messages to {} ({}){}", writer_.messages(), writer_.path().string(), reason,
+                 order_.missed() > 0 ? "; MISSED " + std::to_string(order_.missed()) + " samples" : std::string());
   }
 
  private:

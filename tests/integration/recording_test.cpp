@@ -103,6 +103,7 @@ TEST(Recording, InfoListsTopicsCountsAndMetadata) {
   EXPECT_EQ(counts["bogie/coil_command"], 1300);
   EXPECT_EQ(counts["bogie/coil_current"], 13000);
   EXPECT_EQ(run.summary["metrics"]["recording"]["messages"], 28600);
+  EXPECT_EQ(run.summary["metrics"]["recording"]["missed"], 0);
 }
 
 TEST(Recording, SummaryFromTheRecordingEqualsTheRunsSummary) {

@@ -18,6 +18,9 @@ void StepOrder::push(std::size_t topic, std::uint64_t step, std::int64_t sim_tim
   if (signed_step <= latest_.at(topic))
     throw std::runtime_error("topic " + std::to_string(topic) + ": step " + std::to_string(step) +
                              " arrived after step " + std::to_string(latest_[topic]));
+  const auto period = static_cast<std::int64_t>(periods_[topic]);
+  const std::int64_t expected = latest_[topic] < 0 ? 0 : latest_[topic] + period;
+  if (signed_step > expected) missed_ += static_cast<std::uint64_t>((signed_step - expected) / period);
   latest_[topic] = signed_step;
   pending_[topic].push_back({step, sim_time_ns, std::move(cdr), publish_time_ns});
 }

@@ -141,7 +141,7 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
   if (recorder) {
     recorder->close("complete", final_step);
     recording_section = {{"path", recorder->path().string()}, {"messages", recorder->messages()},
-                         {"bytes", recorder->bytes_written()}};
+                         {"missed", order->missed()}, {"bytes", recorder->bytes_written()}};
   }
 
   std::map<std::string, std::uint64_t> digests;

@@ -100,9 +100,9 @@ std::string format_summary(const nlohmann::json& result) {
   }
   if (metrics.contains("recording")) {
     const auto& recording = metrics["recording"];
-    text += fmt::format("  recording: {} ({:.0f} messages, {:.1f} kB)\n",
+    text += fmt::format("  recording: {} ({:.0f} messages, {:.0f} missed, {:.1f} kB)\n",
                         recording.value("path", std::string("?")), number(recording, "messages"),
-                        number(recording, "bytes") / 1e3);
+                        number(recording, "missed"), number(recording, "bytes") / 1e3);
   }
   if (metrics.contains("gap_sensors")) {
     const auto& sensors = metrics["gap_sensors"];

@@ -27,6 +27,9 @@ class StepOrder {
   // Every step <= this is complete (−1: none).
   std::int64_t complete_through() const;
   std::int64_t final_step() const { return final_step_; }
+  // Samples that never arrived: a topic's next sample came more than one period after the
+  // previous one (lockstep: always 0; real time: what the recorder missed).
+  std::uint64_t missed() const { return missed_; }
 
  private:
   struct Sample {
@@ -39,6 +42,7 @@ class StepOrder {
   std::vector<std::deque<Sample>> pending_;
   std::vector<std::int64_t> latest_;
   std::int64_t final_step_;
+  std::uint64_t missed_ = 0;
 };
 
 }  // namespace maglev::recording
