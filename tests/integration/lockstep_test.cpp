@@ -23,24 +23,6 @@ std::vector<std::string> run_argv(const std::filesystem::path& file, int domain,
   return argv;
 }
 
-// Every process whose command line contains all of `needles` (argv words).
-std::vector<int> find_processes(const std::vector<std::string>& needles) {
-  std::vector<int> pids;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(entry.path() / "cmdline");
-    std::string cmdline((std::istreambuf_iterator<char>(in)), {});
-    std::vector<std::string> words;
-    std::stringstream split(cmdline);
-    for (std::string word; std::getline(split, word, '\0');) words.push_back(word);
-    bool all = !words.empty();
-    for (const auto& needle : needles)
-      all = all && std::find(words.begin(), words.end(), needle) != words.end();
-    if (all) pids.push_back(std::stoi(name));
-  }
-  return pids;
-}
 
 std::string short_damped(const TempDir& dir, const std::string& duration = "0.3") {
   return dir.write("damped.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", duration}})).string();

@@ -6,6 +6,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <algorithm>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -99,6 +100,24 @@ nlohmann::json read_json(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("no JSON file at " + path.string());
   return nlohmann::json::parse(in);
+}
+
+std::vector<int> find_processes(const std::vector<std::string>& needles) {
+  std::vector<int> pids;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "cmdline");
+    const std::string cmdline((std::istreambuf_iterator<char>(in)), {});
+    std::vector<std::string> words;
+    std::stringstream split(cmdline);
+    for (std::string word; std::getline(split, word, '\0');) words.push_back(word);
+    bool all = !words.empty();
+    for (const auto& needle : needles)
+      all = all && std::find(words.begin(), words.end(), needle) != words.end();
+    if (all) pids.push_back(std::stoi(name));
+  }
+  return pids;
 }
 
 int test_domain(int offset) { return 100 + static_cast<int>(getpid() % 100) + offset; }

@@ -46,6 +46,9 @@ CommandResult run_command(const std::vector<std::string>& argv, std::chrono::sec
 
 nlohmann::json read_json(const std::filesystem::path& path);
 
+// Every process whose command line contains all of `needles` (whole argv words).
+std::vector<int> find_processes(const std::vector<std::string>& needles);
+
 // A DDS domain id for this test process, so tests that run in parallel never meet.
 int test_domain(int offset = 0);
 

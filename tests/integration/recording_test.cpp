@@ -320,23 +320,6 @@ TEST(Replay, PacedReplayPublishesTheRecordedSamplesInRealTime) {
 }
 
 
-// Every process whose command line contains all of `needles`.
-std::vector<int> find_processes(const std::vector<std::string>& needles) {
-  std::vector<int> pids;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
-    const std::string name = entry.path().filename();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(entry.path() / "cmdline");
-    std::string cmdline((std::istreambuf_iterator<char>(in)), {});
-    std::vector<std::string> words;
-    std::stringstream split(cmdline);
-    for (std::string word; std::getline(split, word, '\0');) words.push_back(word);
-    bool all = !words.empty();
-    for (const auto& needle : needles) all = all && std::find(words.begin(), words.end(), needle) != words.end();
-    if (all) pids.push_back(std::stoi(name));
-  }
-  return pids;
-}
 
 TEST(CrashSafety, AfterSigkillOfTheRecorderEveryCompletedChunkIsReadableAndRecoverable) {
   TempDir dir;
