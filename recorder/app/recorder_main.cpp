@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "maglev/launcher/recording_setup.hpp"
+#include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/run_settings.hpp"
 #include "maglev/recording/recording_writer.hpp"
 #include "maglev/recording/step_order.hpp"
@@ -195,7 +196,7 @@ class RecorderTask final : public runtime::LockstepTask {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return participant::guarded_main("maglev-recorder", [&]() -> int {
     auto options = participant::run_setting_options();
     options.insert({"scenario", "participant"});
     const runtime::CommandLine args(argc, argv, options, {});
@@ -208,14 +209,5 @@ int main(int argc, char** argv) {
     const auto plan = participant::effective_plan(loaded, settings);
     RecorderTask recorder(loaded, plan, settings);
     return recorder.run();
-  } catch (const runtime::UsageError& error) {
-    spdlog::error("maglev-recorder: {}", error.what());
-    return ExitCode::kExitUsage;
-  } catch (const scenario::ScenarioError& error) {
-    spdlog::error("maglev-recorder: invalid scenario:\n{}", error.what());
-    return ExitCode::kExitUsage;
-  } catch (const std::exception& error) {
-    spdlog::error("maglev-recorder: {}", error.what());
-    return ExitCode::kExitFailed;
-  }
+  });
 }

@@ -16,6 +16,7 @@
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <spdlog/spdlog.h>
 
+#include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/participant_main.hpp"
 #include "maglev/recording/recording.hpp"
 #include "maglev/runtime/cli.hpp"
@@ -129,7 +130,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::string_view(argv[i]) == "--scenario" || std::string_view(argv[i]).rfind("--scenario=", 0) == 0)
       return participant::participant_main(argc, argv, "maglev-replay", {"replay"});
-  try {
+  return participant::guarded_main("maglev-replay", [&]() -> int {
     const runtime::CommandLine args(argc, argv,
                                     {"rate", "topics", "exclude", "from-step", "to-step", "from-time", "to-time",
                                      "wait-readers", "domain", "run-id", "qos", "log-level"},
@@ -137,11 +138,5 @@ int main(int argc, char** argv) {
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
     return paced_replay(args);
-  } catch (const runtime::UsageError& error) {
-    spdlog::error("maglev-replay: {}", error.what());
-    return runtime::kExitUsage;
-  } catch (const std::exception& error) {
-    spdlog::error("maglev-replay: {}", error.what());
-    return runtime::kExitFailed;
-  }
+  });
 }

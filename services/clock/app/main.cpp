@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "maglev/clock/lockstep_clock.hpp"
+#include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/run_settings.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
@@ -18,8 +19,7 @@
 
 int main(int argc, char** argv) {
   using namespace maglev;
-  using runtime::ExitCode;
-  try {
+  return participant::guarded_main("maglev-clock", [&]() -> int {
     auto options = participant::run_setting_options();
     options.insert({"scenario", "ready-timeout", "stall-timeout", "result-json",
                     "progress-interval"});
@@ -59,14 +59,5 @@ int main(int argc, char** argv) {
       if (!out) spdlog::error("cannot write {}", *path);
     }
     return code;
-  } catch (const runtime::UsageError& error) {
-    spdlog::error("maglev-clock: {}", error.what());
-    return ExitCode::kExitUsage;
-  } catch (const scenario::ScenarioError& error) {
-    spdlog::error("maglev-clock: invalid scenario:\n{}", error.what());
-    return ExitCode::kExitUsage;
-  } catch (const std::exception& error) {
-    spdlog::error("maglev-clock: {}", error.what());
-    return ExitCode::kExitFailed;
-  }
+  });
 }

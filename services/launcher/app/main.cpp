@@ -31,6 +31,7 @@
 #include "maglev/launcher/child_process.hpp"
 #include "maglev/launcher/fused_runner.hpp"
 #include "maglev/launcher/summary.hpp"
+#include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/run_settings.hpp"
 #include "maglev/runtime/cli.hpp"
 #include "maglev/runtime/participant_host.hpp"
@@ -362,16 +363,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const runtime::UsageError& error) {
-    spdlog::error("maglev-run: {}", error.what());
-    return ExitCode::kExitUsage;
-  } catch (const scenario::ScenarioError& error) {
-    spdlog::error("maglev-run: invalid scenario, nothing started:\n{}", error.what());
-    return ExitCode::kExitUsage;
-  } catch (const std::exception& error) {
-    spdlog::error("maglev-run: {}", error.what());
-    return ExitCode::kExitFailed;
-  }
+  return participant::guarded_main("maglev-run", [&] { return run(argc, argv); });
 }

@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/run_settings.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
@@ -15,8 +16,7 @@ namespace maglev::participant {
 int participant_main(int argc, char** argv, std::string_view program,
                      std::initializer_list<std::string_view> accepted_kinds) {
   using runtime::ExitCode;
-  std::string name = std::string(program);
-  try {
+  return guarded_main(program, [&]() -> int {
     auto options = run_setting_options();
     options.insert({"scenario", "participant"});
     const runtime::CommandLine args(argc, argv, options, {"help"});
@@ -29,7 +29,7 @@ int participant_main(int argc, char** argv, std::string_view program,
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
     const auto loaded = scenario::load_scenario(args.required("scenario"));
-    name = args.required("participant");
+    const std::string name = args.required("participant");
     const RunSettings settings = run_settings(args, loaded.scenario);
     const auto plan = effective_plan(loaded, settings);
     const auto& me = plan.participant(name);
@@ -64,16 +64,7 @@ int participant_main(int argc, char** argv, std::string_view program,
                   settings.domain_id, settings.run_id, me.period_steps);
     runtime::ParticipantHost participant(*component, host);
     return participant.run();
-  } catch (const runtime::UsageError& error) {
-    spdlog::error("{}: {}", program, error.what());
-    return ExitCode::kExitUsage;
-  } catch (const scenario::ScenarioError& error) {
-    spdlog::error("{}: invalid scenario:\n{}", program, error.what());
-    return ExitCode::kExitUsage;
-  } catch (const std::exception& error) {
-    spdlog::error("{}: {}", name, error.what());
-    return ExitCode::kExitFailed;
-  }
+  });
 }
 
 }  // namespace maglev::participant
