@@ -18,10 +18,14 @@ target_compile_options(maglev_maggy PRIVATE -O3 -fno-math-errno -ffp-contract=fa
 # alignment to the SSE2 default so code built with and without -march=native (AVX/AVX-512
 # would raise it to 32/64 bytes) can exchange Eigen objects.
 target_compile_definitions(maglev_maggy PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
-# -march=native stays inside this library (its field kernels are what needs it); consumers
-# build for the baseline ISA, and the pinned alignment above keeps Eigen layouts identical.
+# PUBLIC on purpose: code built with and without -march=native must not exchange Eigen
+# objects (dynamic-size Eigen allocations disagree across the two: a double free was seen when
+# this was PRIVATE), so everything that links the plant is built the same way.
 if(MAGLEV_NATIVE)
-  target_compile_options(maglev_maggy PRIVATE -march=native)
+  target_compile_options(maglev_maggy PUBLIC -march=native)
+  # GCC 12's own AVX-512 headers trip -Wuninitialized/-Wmaybe-uninitialized when Eigen code is
+  # inlined with -march=native (false positives inside the intrinsics); not our code's warnings.
+  target_compile_options(maglev_maggy INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsics when
 # Eigen's solvers are inlined with -march=native; every target of this folder turns that

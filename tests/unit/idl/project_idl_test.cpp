@@ -33,7 +33,8 @@ TEST(ProjectIdl, BogieFileAndItsIncludeDefineEveryTopicType) {
     ASSERT_NE(type, nullptr) << name;
     EXPECT_EQ(type->name, name);
   }
-  EXPECT_EQ(library.structs().size(), 8u);
+  // StepStamp, the two control records and the recorder's two batch types, the five bogie types.
+  EXPECT_EQ(library.structs().size(), 10u);
   EXPECT_EQ(library.structs().front()->name, "maglev::StepStamp");  // included file first
   EXPECT_NE(library.find_struct("::maglev::bogie::PlantState"), nullptr);
   EXPECT_EQ(library.find_struct("PlantState"), nullptr);  // fully qualified names only
