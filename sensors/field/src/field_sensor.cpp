@@ -75,10 +75,11 @@ FieldSample FieldSensor::sample(const Vec3& true_field_t, double period_s) {
       fresh.status |= field_status::kSaturated;
     }
     if (lsb_t_ > 0.0) {
-      const double half_codes =
-          params_.quantization_bits > 0 ? std::ldexp(1.0, params_.quantization_bits - 1)
-                                        : std::floor(params_.range_t / lsb_t_) + 1.0;
-      const double code = std::fmin(std::fmax(std::round(y / lsb_t_), -half_codes), half_codes - 1.0);
+      const double half_codes = params_.quantization_bits > 0
+                                    ? std::ldexp(1.0, params_.quantization_bits - 1)
+                                    : std::floor(params_.range_t / lsb_t_) + 1.0;
+      const double code =
+          std::fmin(std::fmax(std::round(y / lsb_t_), -half_codes), half_codes - 1.0);
       y = code * lsb_t_;
     }
     fresh.field_t[axis] = y;

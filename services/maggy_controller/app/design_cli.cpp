@@ -117,14 +117,20 @@ Request parse(std::span<const std::string> args) {
     }
   }
   if (const auto v = get("--fidelity")) {
-    if (*v == "seed") r.model.fidelity = maggy::Fidelity::kSeed;
-    else if (*v == "full") r.model.fidelity = maggy::Fidelity::kFull;
-    else throw CliError("option --fidelity: expected seed|full, got '" + *v + "'");
+    if (*v == "seed")
+      r.model.fidelity = maggy::Fidelity::kSeed;
+    else if (*v == "full")
+      r.model.fidelity = maggy::Fidelity::kFull;
+    else
+      throw CliError("option --fidelity: expected seed|full, got '" + *v + "'");
   }
   if (const auto v = get("--model")) {
-    if (*v == "fast") r.model.source_model = maggy::SourceModel::kFast;
-    else if (*v == "accurate") r.model.source_model = maggy::SourceModel::kAccurate;
-    else throw CliError("option --model: expected fast|accurate, got '" + *v + "'");
+    if (*v == "fast")
+      r.model.source_model = maggy::SourceModel::kFast;
+    else if (*v == "accurate")
+      r.model.source_model = maggy::SourceModel::kAccurate;
+    else
+      throw CliError("option --model: expected fast|accurate, got '" + *v + "'");
   }
   if (const auto v = get("--points")) r.model.points = parse_int(*v, "--points", 4);
   if (const auto v = get("--sample-rate-hz")) {
@@ -132,7 +138,8 @@ Request parse(std::span<const std::string> args) {
     if (!(r.design.sample_rate_hz > 0.0)) throw CliError("option --sample-rate-hz: must be > 0");
   }
   if (const auto v = get("--delay-samples"))
-    r.design.compute_delay_samples = static_cast<std::uint32_t>(parse_int(*v, "--delay-samples", 0));
+    r.design.compute_delay_samples =
+        static_cast<std::uint32_t>(parse_int(*v, "--delay-samples", 0));
   if (const auto v = get("--supply-v")) r.design.supply_v = parse_double(*v, "--supply-v");
   if (const auto v = get("--q")) {
     const auto q = parse_list(*v, "--q", 6);
@@ -227,8 +234,8 @@ int run_design_cli(std::span<const std::string> args, std::ostream& out, std::os
   out << "  LQR DARE (doubling): " << design.lqr_dare_iterations << " steps, relative residual "
       << std::setprecision(3) << design.lqr_dare_residual << "\n";
   out << "  Kalman DARE (doubling): " << design.kalman_dare_iterations
-      << " steps, relative residual " << design.kalman_dare_residual
-      << "; measurement std " << design.measurement_std_t * 1e3 << " mT\n";
+      << " steps, relative residual " << design.kalman_dare_residual << "; measurement std "
+      << design.measurement_std_t * 1e3 << " mT\n";
   print_eigenvalues(out, "closed loop A - B K", design.closed_loop_eigenvalues, h);
   print_eigenvalues(out, "estimator (I - M C) A", design.estimator_eigenvalues, h);
   out << "written " << request.out_path << "\n";

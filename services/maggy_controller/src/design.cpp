@@ -86,19 +86,22 @@ void validate(const DesignOptions& o) {
     throw std::invalid_argument("controller design: compute_delay_samples must be <= 16");
   if (o.equilibrium_z_m) require_positive(*o.equilibrium_z_m, "equilibrium_z_m");
   const LqrWeights& w = o.lqr;
-  const std::array<std::pair<double, const char*>, 7> weights{{{w.lateral_m, "lqr.lateral_m"},
-                                                                 {w.height_m, "lqr.height_m"},
-                                                                 {w.angle_rad, "lqr.angle_rad"},
-                                                                 {w.velocity_m_s, "lqr.velocity_m_s"},
-                                                                 {w.angle_rate_rad_s, "lqr.angle_rate_rad_s"},
-                                                                 {w.current_a, "lqr.current_a"},
-                                                                 {w.duty, "lqr.duty"}}};
+  const std::array<std::pair<double, const char*>, 7> weights{
+      {{w.lateral_m, "lqr.lateral_m"},
+       {w.height_m, "lqr.height_m"},
+       {w.angle_rad, "lqr.angle_rad"},
+       {w.velocity_m_s, "lqr.velocity_m_s"},
+       {w.angle_rate_rad_s, "lqr.angle_rate_rad_s"},
+       {w.current_a, "lqr.current_a"},
+       {w.duty, "lqr.duty"}}};
   for (const auto& [value, name] : weights) require_positive(value, name);
   const EstimatorNoise& e = o.estimator;
   require_positive(e.acceleration_m_s2_per_sqrt_hz, "estimator.acceleration_m_s2_per_sqrt_hz");
   require_positive(e.angular_acceleration_rad_s2_per_sqrt_hz,
                    "estimator.angular_acceleration_rad_s2_per_sqrt_hz");
   require_positive(e.current_rate_a_s_per_sqrt_hz, "estimator.current_rate_a_s_per_sqrt_hz");
+  if (e.estimate_sensor_offsets)
+    require_positive(e.sensor_offset_t_per_sqrt_s, "estimator.sensor_offset_t_per_sqrt_s");
   if (!(e.measurement_std_t >= 0.0) || !std::isfinite(e.measurement_std_t))
     throw std::invalid_argument("controller design: estimator.measurement_std_t must be >= 0");
   field_sensors::validate(o.sensor);
@@ -190,9 +193,9 @@ DesignModel build_design_model(const maggy::MaggyParameters& params,
     MagnetState minus = x0;
     plus.x(k) += step;
     minus.x(k) -= step;
-    c_eta.col(k) = (sensor_field(model, sensors, plus, {}) -
-                    sensor_field(model, sensors, minus, {})) /
-                   (2.0 * step);
+    c_eta.col(k) =
+        (sensor_field(model, sensors, plus, {}) - sensor_field(model, sensors, minus, {})) /
+        (2.0 * step);
   }
   dm.field_per_amp = Matrix::Zero(ny, kCoilStates);
   for (int j = 0; j < kCoilStates; ++j) {
@@ -264,8 +267,27 @@ ControllerDesign design_controller(const maggy::MaggyParameters& params,
     throw std::invalid_argument(
         "controller design: the measurement noise is zero (sensor without noise and "
         "quantisation): set estimator.measurement_std_t");
-  Matrix g = Matrix::Zero(n, 9);
-  Eigen::VectorXd intensity(9);
+  // Estimator state: the 14 design states and, optionally, one constant offset per sensor
+  // axis (a random walk): ξ_e = [ξ; o], y = y0 + C ξ + o + D_prev d_{k−1}. The offsets are
+  // observable through the dynamics: a displaced magnet would accelerate (no mode of the
+  // yaw-free plant has zero stiffness, so Φ − I is invertible and PBH at z = 1 holds), so
+  // the currents that hold it tell where it is, and the field error left over is the offset.
+  const bool offsets = options.estimator.estimate_sensor_offsets;
+  const Eigen::Index no = offsets ? ny : 0;
+  const Eigen::Index ne = n + no;
+  Matrix a_est_c = Matrix::Zero(ne, ne);
+  a_est_c.topLeftCorner(n, n) = dm.a_continuous;
+  Matrix a_est = Matrix::Identity(ne, ne);
+  a_est.topLeftCorner(n, n) = dm.a;
+  Matrix b_est = Matrix::Zero(ne, kCoilStates);
+  b_est.topRows(n) = dm.b;
+  Matrix c_est = Matrix::Zero(ny, ne);
+  c_est.leftCols(n) = dm.c;
+  if (offsets) c_est.rightCols(no).setIdentity();
+
+  const Eigen::Index noise_inputs = 9 + no;
+  Matrix g = Matrix::Zero(ne, noise_inputs);
+  Eigen::VectorXd intensity(noise_inputs);
   for (int k = 0; k < 3; ++k) {  // ẍ, ÿ, z̈ (design rows 5, 6, 7)
     g(5 + k, k) = 1.0;
     intensity(k) = options.estimator.acceleration_m_s2_per_sqrt_hz;
@@ -278,12 +300,19 @@ ControllerDesign design_controller(const maggy::MaggyParameters& params,
     g(kMechanicalStates + j, 5 + j) = 1.0;
     intensity(5 + j) = options.estimator.current_rate_a_s_per_sqrt_hz;
   }
+  for (Eigen::Index k = 0; k < no; ++k) {  // ȯ (the offsets' random walk)
+    g(n + k, 9 + k) = 1.0;
+    intensity(9 + k) = options.estimator.sensor_offset_t_per_sqrt_s;
+  }
   const Matrix qc = intensity.cwiseAbs2().asDiagonal();
-  const Matrix w = discrete_process_noise(dm.a_continuous, g, qc, dm.sample_period_s);
-  const Matrix sx = state_scale.asDiagonal();
-  const Matrix sx_inv = state_scale.cwiseInverse().asDiagonal();
-  const Matrix a_kf = sx_inv * dm.a * sx;
-  const Matrix c_kf = dm.c * sx / measurement_std_t;
+  const Matrix w = discrete_process_noise(a_est_c, g, qc, dm.sample_period_s);
+  Eigen::VectorXd est_scale(ne);
+  est_scale.head(n) = state_scale;
+  est_scale.tail(no).setConstant(measurement_std_t);
+  const Matrix sx = est_scale.asDiagonal();
+  const Matrix sx_inv = est_scale.cwiseInverse().asDiagonal();
+  const Matrix a_kf = sx_inv * a_est * sx;
+  const Matrix c_kf = c_est * sx / measurement_std_t;
   const Matrix w_kf = sx_inv * w * sx_inv;
   const Matrix v_kf = Matrix::Identity(ny, ny);
   // Dual DARE: P = A P Aᵀ − A P Cᵀ (C P Cᵀ + V)⁻¹ C P Aᵀ + W (the a-priori covariance).
@@ -306,19 +335,22 @@ ControllerDesign design_controller(const maggy::MaggyParameters& params,
   d.sample_period_s = dm.sample_period_s;
   d.compute_delay_samples = options.compute_delay_samples;
   d.mechanical_state_indices.assign(kMechanicalStateIndices.begin(), kMechanicalStateIndices.end());
-  d.state_names = {"x",        "y",         "z",   "roll", "pitch", "vx", "vy",
-                   "vz",       "roll_rate", "pitch_rate", "i1", "i2", "i3", "i4"};
+  d.control_state_count = n;
+  d.state_names = {"x",  "y",         "z",          "roll", "pitch", "vx", "vy",
+                   "vz", "roll_rate", "pitch_rate", "i1",   "i2",    "i3", "i4"};
+  for (Eigen::Index k = 0; k < no; ++k)
+    d.state_names.push_back("offset_s" + std::to_string(k / 3 + 1) + "_" + "xyz"[k % 3]);
   d.sensor_count = dm.sensor_positions_m.size();
   d.sensor_positions_m = dm.sensor_positions_m;
   d.solenoid_field_timing = options.solenoid_field_timing;
   d.equilibrium_z_m = dm.equilibrium.z_m;
-  d.x0 = Eigen::VectorXd::Zero(n);
+  d.x0 = Eigen::VectorXd::Zero(ne);
   d.x0(2) = dm.equilibrium.z_m;
   d.u0 = Eigen::VectorXd::Zero(kCoilStates);
   d.y0 = dm.y0;
-  d.a = dm.a;
-  d.b = dm.b;
-  d.c = dm.c;
+  d.a = a_est;
+  d.b = b_est;
+  d.c = c_est;
   d.d_previous_duty = dm.d_previous_duty;
   d.kalman_gain = sx * m_scaled / measurement_std_t;
   d.lqr_gain = duty_scale * k_scaled * s_inv;
@@ -335,7 +367,7 @@ ControllerDesign design_controller(const maggy::MaggyParameters& params,
 
   d.open_loop_eigenvalues = eigenvalues_of(dm.a);
   d.closed_loop_eigenvalues = eigenvalues_of(aug.a - aug.b * d.lqr_gain);
-  const Matrix identity = Matrix::Identity(n, n);
+  const Matrix identity = Matrix::Identity(ne, ne);
   d.estimator_eigenvalues = eigenvalues_of((identity - d.kalman_gain * d.c) * d.a);
   d.lqr_dare_residual = dare_relative_residual(a_lqr, b_lqr, q_lqr, r_lqr, lqr.x);
   d.kalman_dare_residual =
@@ -344,10 +376,11 @@ ControllerDesign design_controller(const maggy::MaggyParameters& params,
   d.kalman_dare_iterations = kalman.iterations;
   if (largest_modulus(d.closed_loop_eigenvalues) >= 1.0 ||
       largest_modulus(d.estimator_eigenvalues) >= 1.0)
-    throw std::runtime_error("controller design: the closed loop or the estimator is not stable "
-                             "(largest |λ| " +
-                             std::to_string(largest_modulus(d.closed_loop_eigenvalues)) + ", " +
-                             std::to_string(largest_modulus(d.estimator_eigenvalues)) + ")");
+    throw std::runtime_error(
+        "controller design: the closed loop or the estimator is not stable "
+        "(largest |λ| " +
+        std::to_string(largest_modulus(d.closed_loop_eigenvalues)) + ", " +
+        std::to_string(largest_modulus(d.estimator_eigenvalues)) + ")");
   return d;
 }
 

@@ -35,7 +35,8 @@ json complex_to_json(const std::vector<std::complex<double>>& values) {
 
 const json& field(const json& j, const char* name) {
   if (!j.is_object() || !j.contains(name))
-    throw std::invalid_argument("controller design file: missing field '" + std::string(name) + "'");
+    throw std::invalid_argument("controller design file: missing field '" + std::string(name) +
+                                "'");
   return j.at(name);
 }
 
@@ -110,6 +111,7 @@ json to_json(const ControllerDesign& d) {
   j["units"] = "SI (m, rad, s, A, V, T); inputs are PWM duty counts (-4096 ... 4096)";
   j["sample_period_s"] = d.sample_period_s;
   j["compute_delay_samples"] = d.compute_delay_samples;
+  j["control_state_count"] = d.control_state_count;
   j["mechanical_state_indices"] = d.mechanical_state_indices;
   j["state_names"] = d.state_names;
   j["sensor_count"] = d.sensor_count;
@@ -145,7 +147,9 @@ json to_json(const ControllerDesign& d) {
       {"angular_acceleration_rad_s2_per_sqrt_hz",
        d.estimator.angular_acceleration_rad_s2_per_sqrt_hz},
       {"current_rate_a_s_per_sqrt_hz", d.estimator.current_rate_a_s_per_sqrt_hz},
-      {"measurement_std_t", d.estimator.measurement_std_t}};
+      {"measurement_std_t", d.estimator.measurement_std_t},
+      {"estimate_sensor_offsets", d.estimator.estimate_sensor_offsets},
+      {"sensor_offset_t_per_sqrt_s", d.estimator.sensor_offset_t_per_sqrt_s}};
   j["diagnostics"] = {{"open_loop_eigenvalues", complex_to_json(d.open_loop_eigenvalues)},
                       {"closed_loop_eigenvalues", complex_to_json(d.closed_loop_eigenvalues)},
                       {"estimator_eigenvalues", complex_to_json(d.estimator_eigenvalues)},
@@ -184,7 +188,8 @@ ControllerDesign design_from_json(const json& j) {
     throw std::invalid_argument("controller design file: compute_delay_samples must be 0 … 16");
   d.compute_delay_samples = static_cast<std::uint32_t>(delay);
   const double sensors = number(j, "sensor_count");
-  if (sensors < 1.0 || sensors > static_cast<double>(kFieldSensors) || sensors != std::floor(sensors))
+  if (sensors < 1.0 || sensors > static_cast<double>(kFieldSensors) ||
+      sensors != std::floor(sensors))
     throw std::invalid_argument("controller design file: sensor_count must be 1 … " +
                                 std::to_string(kFieldSensors));
   d.sensor_count = static_cast<std::size_t>(sensors);
@@ -200,26 +205,38 @@ ControllerDesign design_from_json(const json& j) {
   d.c = matrix_from_json(j, "c", ny, n);
   d.d_previous_duty = matrix_from_json(j, "d_previous_duty", ny, m);
   d.kalman_gain = matrix_from_json(j, "kalman_gain", n, ny);
+  const double control = number(j, "control_state_count");
+  if (control < 1.0 || control > static_cast<double>(n) || control != std::floor(control))
+    throw std::invalid_argument("controller design file: control_state_count must be 1 … n");
+  d.control_state_count = static_cast<std::size_t>(control);
+  const Eigen::Index nc = static_cast<Eigen::Index>(d.control_state_count);
+  if (n != nc && n != nc + ny)
+    throw std::invalid_argument(
+        "controller design file: the estimator must have the control "
+        "states and either no or one offset state per sensor axis");
   d.lqr_gain = matrix_from_json(j, "lqr_gain", m,
-                                n + m * static_cast<Eigen::Index>(d.compute_delay_samples));
+                                nc + m * static_cast<Eigen::Index>(d.compute_delay_samples));
   d.x0 = vector_from_json(j, "x0", n);
   d.u0 = vector_from_json(j, "u0_duty", m);
   d.y0 = vector_from_json(j, "y0_t", ny);
 
   const json& indices = field(j, "mechanical_state_indices");
-  if (!indices.is_array() || static_cast<Eigen::Index>(indices.size()) > n)
-    throw std::invalid_argument("controller design file: mechanical_state_indices must be a list "
-                                "of at most n state indices");
+  if (!indices.is_array() || static_cast<Eigen::Index>(indices.size()) > nc)
+    throw std::invalid_argument(
+        "controller design file: mechanical_state_indices must be a list "
+        "of at most n state indices");
   for (const json& i : indices) {
     if (!i.is_number_integer() || i.get<int>() < 0 || i.get<int>() > 11)
       throw std::invalid_argument(
           "controller design file: mechanical_state_indices must be η indices 0 … 11");
     d.mechanical_state_indices.push_back(i.get<int>());
   }
-  if (static_cast<Eigen::Index>(d.mechanical_state_indices.size()) + m != n)
-    throw std::invalid_argument("controller design file: n must be the mechanical states plus "
-                                "the 4 coil currents");
-  if (j.contains("state_names")) d.state_names = j.at("state_names").get<std::vector<std::string>>();
+  if (static_cast<Eigen::Index>(d.mechanical_state_indices.size()) + m != nc)
+    throw std::invalid_argument(
+        "controller design file: control_state_count must be the "
+        "mechanical states plus the 4 coil currents");
+  if (j.contains("state_names"))
+    d.state_names = j.at("state_names").get<std::vector<std::string>>();
   if (j.contains("sensor_positions_m"))
     for (const json& p : j.at("sensor_positions_m"))
       d.sensor_positions_m.emplace_back(p.at(0).get<double>(), p.at(1).get<double>(),
@@ -230,8 +247,10 @@ ControllerDesign design_from_json(const json& j) {
   else if (timing == "instantaneous")
     d.solenoid_field_timing = SolenoidFieldTiming::kInstantaneous;
   else
-    throw std::invalid_argument("controller design file: solenoid_field_timing must be "
-                                "previous_step_mean|instantaneous, got '" + timing + "'");
+    throw std::invalid_argument(
+        "controller design file: solenoid_field_timing must be "
+        "previous_step_mean|instantaneous, got '" +
+        timing + "'");
   d.equilibrium_z_m = number(j, "equilibrium_z_m");
   d.duty_limit = number(j, "duty_limit");
   if (!(d.duty_limit > 0.0) || d.duty_limit > kPwmFullScale)
@@ -263,6 +282,10 @@ ControllerDesign design_from_json(const json& j) {
     d.estimator.current_rate_a_s_per_sqrt_hz =
         e.value("current_rate_a_s_per_sqrt_hz", d.estimator.current_rate_a_s_per_sqrt_hz);
     d.estimator.measurement_std_t = e.value("measurement_std_t", 0.0);
+    d.estimator.estimate_sensor_offsets =
+        e.value("estimate_sensor_offsets", d.state_count() > d.control_state_count);
+    d.estimator.sensor_offset_t_per_sqrt_s =
+        e.value("sensor_offset_t_per_sqrt_s", d.estimator.sensor_offset_t_per_sqrt_s);
   }
   if (j.contains("diagnostics")) {
     const json& g = j.at("diagnostics");

@@ -13,35 +13,48 @@ namespace {
 
 // A reading the sensor itself marks as not fresh or clipped does not describe the field.
 constexpr std::uint32_t kUnusableReading = field_status::kDropout | field_status::kSaturated;
-constexpr int kPositionStates = 5;  // x, y, z, ψ, θ: what the field depends on
+// The first-reading fit solves for x, y, z only: the tilt is weakly observable from one
+// sample (V2: 2° standard deviation at 0.1 mT noise, correlated 0.85 with x), and the magnet
+// starts level; the filter then estimates the tilt from the dynamics.
+constexpr int kFittedStates = 3;
 
 void check_shapes(const ControllerDesign& d) {
   const Eigen::Index n = d.a.rows();
+  const Eigen::Index nc = static_cast<Eigen::Index>(d.control_state_count);
   const Eigen::Index ny = 3 * static_cast<Eigen::Index>(d.sensor_count);
   const Eigen::Index chain = kCoilStates * static_cast<Eigen::Index>(d.compute_delay_samples);
-  const bool ok = n >= kPositionStates + kCoilStates && d.a.cols() == n && d.b.rows() == n &&
-                  d.b.cols() == kCoilStates && d.c.rows() == ny && d.c.cols() == n &&
-                  d.d_previous_duty.rows() == ny && d.d_previous_duty.cols() == kCoilStates &&
-                  d.kalman_gain.rows() == n && d.kalman_gain.cols() == ny &&
-                  d.lqr_gain.rows() == kCoilStates && d.lqr_gain.cols() == n + chain &&
-                  d.x0.size() == n && d.u0.size() == kCoilStates && d.y0.size() == ny &&
-                  static_cast<Eigen::Index>(d.mechanical_state_indices.size()) + kCoilStates == n;
+  const bool ok = nc >= kFittedStates + 2 + kCoilStates && (n == nc || n == nc + ny) &&
+                  d.a.cols() == n && d.b.rows() == n && d.b.cols() == kCoilStates &&
+                  d.c.rows() == ny && d.c.cols() == n && d.d_previous_duty.rows() == ny &&
+                  d.d_previous_duty.cols() == kCoilStates && d.kalman_gain.rows() == n &&
+                  d.kalman_gain.cols() == ny && d.lqr_gain.rows() == kCoilStates &&
+                  d.lqr_gain.cols() == nc + chain && d.x0.size() == n &&
+                  d.u0.size() == kCoilStates && d.y0.size() == ny &&
+                  static_cast<Eigen::Index>(d.mechanical_state_indices.size()) + kCoilStates == nc;
   if (!ok)
     throw std::invalid_argument(
-        "maggy controller: the design's matrices do not fit together (n states, 3 per sensor "
-        "outputs, 4 duties, the delay chain)");
+        "maggy controller: the design's matrices do not fit together (control states, offset "
+        "states, 3 outputs per sensor, 4 duties, the delay chain)");
   if (!(d.sample_period_s > 0.0) || !(d.duty_limit > 0.0) || !(d.current_limit_a > 0.0))
-    throw std::invalid_argument("maggy controller: sample period, duty and current limits must be > 0");
+    throw std::invalid_argument(
+        "maggy controller: sample period, duty and current limits must be > 0");
 }
 
 }  // namespace
 
 MaggyControlLaw::MaggyControlLaw(const MaggyControllerConfig& config)
-    : design_(config.design), initialise_from_first_reading_(config.initialise_from_first_reading) {
+    : design_(config.design), start_(config.start) {
   check_shapes(design_);
+  if (start_ == StartEstimate::kOffsetsFromFirstReading &&
+      design_.state_count() == design_.control_state_count)
+    throw std::invalid_argument(
+        "maggy controller: starting with the offsets from the first reading needs a design "
+        "with sensor offset states (DesignOptions::estimator.estimate_sensor_offsets)");
   n_ = design_.a.rows();
+  nc_ = static_cast<Eigen::Index>(design_.control_state_count);
   ny_ = design_.c.rows();
-  position_fit_ = design_.c.leftCols(kPositionStates).completeOrthogonalDecomposition().pseudoInverse();
+  position_fit_ =
+      design_.c.leftCols(kFittedStates).completeOrthogonalDecomposition().pseudoInverse();
   estimate_ = Eigen::VectorXd::Zero(n_);
   predicted_ = Eigen::VectorXd::Zero(n_);
   measurement_ = Eigen::VectorXd::Zero(ny_);
@@ -59,7 +72,7 @@ void MaggyControlLaw::predict() {
   predicted_.noalias() = design_.a * estimate_;
   predicted_.noalias() += design_.b * applied_;
   estimate_ = predicted_;
-  const Eigen::Index first_coil = n_ - kCoilStates;
+  const Eigen::Index first_coil = nc_ - kCoilStates;
   for (Eigen::Index j = 0; j < kCoilStates; ++j) {
     const double i0 = design_.x0(first_coil + j);
     estimate_(first_coil + j) = std::clamp(estimate_(first_coil + j), -design_.current_limit_a - i0,
@@ -67,12 +80,21 @@ void MaggyControlLaw::predict() {
   }
 }
 
-// Least squares on the position states from one reading, the rates and currents as predicted:
-//   δp = C_p⁺ (y − y0 − C_rest ξ̂_rest − D_prev (p − u0)).
+// From the first usable reading r = y − y0 − C ξ̂ − D_prev (p − u0) (with the fitted part
+// zeroed first): kFitPosition  δp = C_p⁺ r (x, y, z by least squares);
+// kOffsetsFromFirstReading  ô = r (the magnet taken to be where the design put it).
 void MaggyControlLaw::initialise_from(const Eigen::VectorXd& y_deviation) {
-  estimate_.head(kPositionStates).setZero();
-  const Eigen::VectorXd rest = y_deviation - design_.c * estimate_ - design_.d_previous_duty * applied_;
-  estimate_.head(kPositionStates) = position_fit_ * rest;
+  if (start_ == StartEstimate::kEquilibrium) return;
+  if (start_ == StartEstimate::kFitPosition)
+    estimate_.head(kFittedStates).setZero();
+  else
+    estimate_.tail(n_ - nc_).setZero();
+  const Eigen::VectorXd rest =
+      y_deviation - design_.c * estimate_ - design_.d_previous_duty * applied_;
+  if (start_ == StartEstimate::kFitPosition)
+    estimate_.head(kFittedStates) = position_fit_ * rest;
+  else
+    estimate_.tail(n_ - nc_) = rest;
 }
 
 PwmDuties MaggyControlLaw::update(const FieldReadings& readings) {
@@ -98,7 +120,7 @@ PwmDuties MaggyControlLaw::update(const FieldReadings& readings) {
     return command();
   }
   measurement_ -= design_.y0;
-  if (!initialised_ && initialise_from_first_reading_) initialise_from(measurement_);
+  if (!initialised_) initialise_from(measurement_);
   initialised_ = true;
   innovation_ = measurement_;
   innovation_.noalias() -= design_.c * estimate_;
@@ -115,8 +137,8 @@ PwmDuties MaggyControlLaw::update_full_state(const MagnetTruth& truth) {
   innovation_.setZero();
   for (std::size_t i = 0; i < design_.mechanical_state_indices.size(); ++i) {
     const auto row = static_cast<Eigen::Index>(i);
-    estimate_(row) =
-        truth.state[static_cast<std::size_t>(design_.mechanical_state_indices[i])] - design_.x0(row);
+    estimate_(row) = truth.state[static_cast<std::size_t>(design_.mechanical_state_indices[i])] -
+                     design_.x0(row);
   }
   return command();
 }
@@ -124,12 +146,12 @@ PwmDuties MaggyControlLaw::update_full_state(const MagnetTruth& truth) {
 // c_k = u0 − K [ξ̂; c_{k−1} − u0; …; c_{k−D} − u0], rounded and clamped; published D later.
 PwmDuties MaggyControlLaw::command() {
   const Eigen::Index delay = static_cast<Eigen::Index>(publish_line_.size());
-  feedback_state_.head(n_) = estimate_;
+  feedback_state_.head(nc_) = estimate_.head(nc_);
   for (Eigen::Index j = 0; j < delay; ++j) {
     // Chain block j holds c_{k−1−j}: the line is oldest first.
     const PwmDuties& past = publish_line_[static_cast<std::size_t>(delay - 1 - j)];
     for (Eigen::Index s = 0; s < kCoilStates; ++s)
-      feedback_state_(n_ + kCoilStates * j + s) =
+      feedback_state_(nc_ + kCoilStates * j + s) =
           past.duty[static_cast<std::size_t>(s)] - design_.u0(s);
   }
   const Eigen::VectorXd raw = design_.u0 - design_.lqr_gain * feedback_state_;
@@ -162,7 +184,8 @@ MaggyController::MaggyController(const MaggyControllerConfig& config)
       mode_(config.mode),
       field_in_(declare_input<FieldReadings>(topics::kMaggyField)),
       duty_out_(declare_output<PwmDuties>(topics::kMaggyPwm)) {
-  if (mode_ == EstimatorMode::kFullState) truth_in_ = declare_input<MagnetTruth>(topics::kMaggyTruth);
+  if (mode_ == EstimatorMode::kFullState)
+    truth_in_ = declare_input<MagnetTruth>(topics::kMaggyTruth);
 }
 
 void MaggyController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
@@ -171,8 +194,9 @@ void MaggyController::output(const StepContext& ctx, const InputFrame& in, Outpu
     throw ModelError("maggy controller: designed for a " + std::to_string(designed_s * 1e6) +
                      " µs period, run at " + std::to_string(ctx.period_s() * 1e6) +
                      " µs: redesign with maglev-design --sample-rate-hz");
-  const PwmDuties duties = mode_ == EstimatorMode::kFullState ? law_.update_full_state(in.get(*truth_in_))
-                                                              : law_.update(in.get(field_in_));
+  const PwmDuties duties = mode_ == EstimatorMode::kFullState
+                               ? law_.update_full_state(in.get(*truth_in_))
+                               : law_.update(in.get(field_in_));
   out.set(duty_out_, duties);
 }
 

@@ -26,7 +26,9 @@ void check_dare_shapes(const Matrix& a, const Matrix& b, const Matrix& q, const 
   require_square(r, b.cols(), "R");
 }
 
-Matrix symmetric(const Matrix& m) { return 0.5 * (m + m.transpose()); }
+Matrix symmetric(const Matrix& m) {
+  return 0.5 * (m + m.transpose());
+}
 
 }  // namespace
 
@@ -58,8 +60,8 @@ Matrix discrete_process_noise(const Matrix& a, const Matrix& g, const Matrix& qc
   return symmetric(phi * e.topRightCorner(n, n));
 }
 
-DareSolution solve_dare_doubling(const Matrix& a, const Matrix& b, const Matrix& q,
-                                 const Matrix& r, const DareOptions& options) {
+DareSolution solve_dare_doubling(const Matrix& a, const Matrix& b, const Matrix& q, const Matrix& r,
+                                 const DareOptions& options) {
   check_dare_shapes(a, b, q, r);
   const Eigen::Index n = a.rows();
   const Eigen::LLT<Matrix> r_chol(r);
@@ -128,8 +130,7 @@ double dare_relative_residual(const Matrix& a, const Matrix& b, const Matrix& q,
   check_dare_shapes(a, b, q, r);
   const Matrix bt_x_a = b.transpose() * x * a;
   const Matrix residual = a.transpose() * x * a - x -
-                          bt_x_a.transpose() * (r + b.transpose() * x * b).ldlt().solve(bt_x_a) +
-                          q;
+                          bt_x_a.transpose() * (r + b.transpose() * x * b).ldlt().solve(bt_x_a) + q;
   return residual.norm() / std::max({x.norm(), q.norm(), 1e-300});
 }
 

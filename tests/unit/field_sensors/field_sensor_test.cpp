@@ -85,11 +85,13 @@ TEST(FieldSensor, QuantisesToSignedCodesOfTheLsbWithinHalfAnLsb) {
   FieldSensorParameters noisy = p;
   noisy.noise_std_t = 3.0 * lsb;  // dithers the input over many codes
   FieldSensor dithered(noisy, 9);
-  FieldSensor unquantised([&] {
-    FieldSensorParameters q = noisy;
-    q.quantization_bits = 0;
-    return q;
-  }(), 9);  // same seed: the same noise draws
+  FieldSensor unquantised(
+      [&] {
+        FieldSensorParameters q = noisy;
+        q.quantization_bits = 0;
+        return q;
+      }(),
+      9);  // same seed: the same noise draws
   double sum_sq = 0.0;
   constexpr int kSamples = 20000;
   for (int k = 0; k < kSamples; ++k) {
@@ -121,7 +123,8 @@ TEST(FieldSensor, LatencyDelaysTheReadingByWholeSamples) {
   p.latency_samples = 3;
   FieldSensor sensor(p, 5);
   std::vector<double> out;
-  for (int k = 0; k < 10; ++k) out.push_back(sensor.sample({1e-3 * k, 0.0, 0.0}, kPeriodS).field_t[0]);
+  for (int k = 0; k < 10; ++k)
+    out.push_back(sensor.sample({1e-3 * k, 0.0, 0.0}, kPeriodS).field_t[0]);
   for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(out[static_cast<std::size_t>(k)], 0.0);  // start-up
   for (int k = 3; k < 10; ++k) EXPECT_DOUBLE_EQ(out[static_cast<std::size_t>(k)], 1e-3 * (k - 3));
 }
@@ -163,7 +166,7 @@ TEST(FieldSensor, DriftIsARandomWalkWithTheConfiguredGrowth) {
     sum_sq += s.field_t[1] * s.field_t[1];
   }
   const double expected_var = 1e-10 * kSteps * kPeriodS;  // σ_d²·t
-  EXPECT_NEAR(sum_sq / kRuns / expected_var, 1.0, 0.2);     // 400 runs: χ² σ ≈ 7 %
+  EXPECT_NEAR(sum_sq / kRuns / expected_var, 1.0, 0.2);   // 400 runs: χ² σ ≈ 7 %
 }
 
 TEST(FieldSensor, StreamDependsOnlyOnSeedAndCallCount) {
@@ -253,7 +256,7 @@ TEST(FieldSensorArray, ReadsEachSensorOfTheTruthWithItsOwnStream) {
   MagnetTruth truth;
   truth.field_sensor_count = 2;
   truth.field_t[0] = {0.001, 0.002, 0.003};
-  truth.field_t[1] = {-0.01, 0.0, 0.2};  // z beyond the range
+  truth.field_t[1] = {-0.01, 0.0, 0.2};   // z beyond the range
   truth.field_t[2] = {0.05, 0.05, 0.05};  // not a sensor of this rig
   const FieldReadings r = harness.step(truth);
   EXPECT_EQ(r.sensor_count, 2u);

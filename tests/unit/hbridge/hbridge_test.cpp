@@ -1,6 +1,4 @@
 // H-bridge: duty → voltage, exact R-L step response, current limit, power, component ports.
-#include "maglev/hbridge/hbridge_amplifier.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -9,6 +7,7 @@
 #include <stdexcept>
 
 #include "maglev/core/topics.hpp"
+#include "maglev/hbridge/hbridge_amplifier.hpp"
 
 namespace maglev::hbridge {
 namespace {

@@ -78,7 +78,6 @@ struct LoopResult {
 };
 
 inline LoopResult run_closed_loop(const LoopSetup& setup) {
-
   const maggy::MaggyModel model(setup.params, setup.model);
   const ControllerDesign& design = setup.controller.design;
   MagnetState state = maggy::rest_state_on_axis(design.equilibrium_z_m);
@@ -108,7 +107,8 @@ inline LoopResult run_closed_loop(const LoopSetup& setup) {
     const Signal truth_signal = truth;
     const Signal field = step_component(sensors, {&truth_signal}, k);
     std::vector<const Signal*> controller_inputs{&field};
-    if (setup.controller.mode == EstimatorMode::kFullState) controller_inputs.push_back(&truth_signal);
+    if (setup.controller.mode == EstimatorMode::kFullState)
+      controller_inputs.push_back(&truth_signal);
     const Signal duty = step_component(controller, controller_inputs, k);
     const Signal current = step_component(amplifier, {&duty}, k);
 
@@ -131,7 +131,8 @@ inline LoopResult run_closed_loop(const LoopSetup& setup) {
       }
 
     held = currents.current_a;
-    const Eigen::Vector3d force_n = setup.disturbance_n ? setup.disturbance_n(t) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d force_n =
+        setup.disturbance_n ? setup.disturbance_n(t) : Eigen::Vector3d::Zero();
     const double mass = setup.params.magnet.mass_kg;
     const auto f = [&](double /*t*/, const MagnetState::Vector& x) {
       MagnetState::Vector dx = model.derivatives(x, held);
@@ -155,20 +156,22 @@ inline LoopResult run_closed_loop(const LoopSetup& setup) {
 
 // What the tests report and assert.
 struct LoopMetrics {
-  double peak_lateral_m = 0.0;        // max √(x² + y²)
-  double peak_height_error_m = 0.0;   // max |z − z0|
-  double peak_tilt_rad = 0.0;         // max(|ψ|, |θ|)
-  double peak_current_a = 0.0;        // max |ī|
+  double peak_lateral_m = 0.0;       // max √(x² + y²)
+  double peak_height_error_m = 0.0;  // max |z − z0|
+  double peak_tilt_rad = 0.0;        // max(|ψ|, |θ|)
+  double peak_current_a = 0.0;       // max |ī|
   int peak_duty = 0;
   double settling_time_s = -1.0;      // last time √(x²+y²) > band (−1: never left it)
   double rms_position_error_m = 0.0;  // √mean(x² + y² + (z−z0)²) over the window
   double rms_estimate_error_m = 0.0;  // √mean(|p̂ − p|²) over the window (x, y, z)
+  double rms_current_a = 0.0;         // √mean(ī²) over the window and the four coils
 };
 
 inline LoopMetrics measure(const LoopResult& r, double z0_m, double band_m, double window_from_s) {
   LoopMetrics m;
   double sum_sq = 0.0;
   double est_sq = 0.0;
+  double current_sq = 0.0;
   std::size_t count = 0;
   for (const auto& s : r.samples) {
     const double lateral = std::hypot(s.x(0), s.x(1));
@@ -176,20 +179,24 @@ inline LoopMetrics measure(const LoopResult& r, double z0_m, double band_m, doub
     m.peak_height_error_m = std::max(m.peak_height_error_m, std::abs(s.x(2) - z0_m));
     m.peak_tilt_rad = std::max({m.peak_tilt_rad, std::abs(s.x(3)), std::abs(s.x(4))});
     for (int j = 0; j < 4; ++j) {
-      m.peak_current_a = std::max(m.peak_current_a, std::abs(s.current_a[static_cast<std::size_t>(j)]));
-      m.peak_duty = std::max(m.peak_duty, std::abs(static_cast<int>(s.duty[static_cast<std::size_t>(j)])));
+      m.peak_current_a =
+          std::max(m.peak_current_a, std::abs(s.current_a[static_cast<std::size_t>(j)]));
+      m.peak_duty =
+          std::max(m.peak_duty, std::abs(static_cast<int>(s.duty[static_cast<std::size_t>(j)])));
     }
     if (lateral > band_m) m.settling_time_s = s.t_s;
     if (s.t_s >= window_from_s) {
       const double dz = s.x(2) - z0_m;
       sum_sq += s.x(0) * s.x(0) + s.x(1) * s.x(1) + dz * dz;
       for (int i = 0; i < 3; ++i) est_sq += (s.estimate(i) - s.x(i)) * (s.estimate(i) - s.x(i));
+      for (const double i : s.current_a) current_sq += 0.25 * i * i;
       ++count;
     }
   }
   if (count > 0) {
     m.rms_position_error_m = std::sqrt(sum_sq / static_cast<double>(count));
     m.rms_estimate_error_m = std::sqrt(est_sq / static_cast<double>(count));
+    m.rms_current_a = std::sqrt(current_sq / static_cast<double>(count));
   }
   return m;
 }

@@ -28,14 +28,14 @@
 namespace maglev::field_sensors {
 
 struct FieldSensorParameters {
-  double range_t = 0.160;                  // |reading| <= range per axis (saturates, flagged)
-  int quantization_bits = 12;              // 0: none; else 2^bits signed codes over ±range
-  double lsb_t = 0.0;                      // > 0: this step instead of 2·range/2^bits
-  double noise_std_t = 1.0e-4;             // white Gaussian noise per axis, standard deviation
-  Vec3 bias_t{};                           // constant offset per axis
-  double drift_std_t_per_sqrt_s = 0.0;     // random walk per axis: std of the drift after 1 s
-  std::uint32_t latency_samples = 0;       // reading delayed by this many sensor periods
-  double dropout_probability = 0.0;        // per sample: no fresh reading, last value held
+  double range_t = 0.160;               // |reading| <= range per axis (saturates, flagged)
+  int quantization_bits = 12;           // 0: none; else 2^bits signed codes over ±range
+  double lsb_t = 0.0;                   // > 0: this step instead of 2·range/2^bits
+  double noise_std_t = 1.0e-4;          // white Gaussian noise per axis, standard deviation
+  Vec3 bias_t{};                        // constant offset per axis
+  double drift_std_t_per_sqrt_s = 0.0;  // random walk per axis: std of the drift after 1 s
+  std::uint32_t latency_samples = 0;    // reading delayed by this many sensor periods
+  double dropout_probability = 0.0;     // per sample: no fresh reading, last value held
 };
 
 // The quantisation step of a configuration (tesla); 0 when not quantised.

@@ -37,7 +37,7 @@ inline constexpr int kCoilStates = 4;
 inline constexpr int kDesignStates = kMechanicalStates + kCoilStates;
 // η indices of the mechanical design states (yaw φ = 5 and φ̇ = 11 dropped).
 inline constexpr std::array<int, kMechanicalStates> kMechanicalStateIndices = {0, 1, 2, 3, 4,
-                                                                              6, 7, 8, 9, 10};
+                                                                               6, 7, 8, 9, 10};
 
 // Which current the solenoids' field at the sensors belongs to at a sample.
 enum class SolenoidFieldTiming {
@@ -52,24 +52,34 @@ enum class SolenoidFieldTiming {
 // LQR weights as Bryson's rule: Q = diag(1/max²), R = diag(1/max²) with the largest
 // acceptable deviation of each state and duty.
 struct LqrWeights {
-  double lateral_m = 1.0e-3;        // x, y
-  double height_m = 1.0e-3;         // z
-  double angle_rad = 0.05;          // ψ, θ
-  double velocity_m_s = 0.05;       // ẋ, ẏ, ż
-  double angle_rate_rad_s = 2.0;    // ψ̇, θ̇
-  double current_a = 0.5;           // i1 … i4
-  double duty = 4096.0;             // d1 … d4
+  double lateral_m = 1.0e-3;      // x, y
+  double height_m = 1.0e-3;       // z
+  double angle_rad = 0.05;        // ψ, θ
+  double velocity_m_s = 0.05;     // ẋ, ẏ, ż
+  double angle_rate_rad_s = 2.0;  // ψ̇, θ̇
+  double current_a = 0.5;         // i1 … i4
+  // d1 … d4. Below full scale on purpose: with 0.1 mT sensor noise a cheaper duty makes the
+  // coils chase the noise (V2: steady duty RMS 181 at 4096, 125 at 1000; docs/maggy-control.md).
+  double duty = 1000.0;
 };
 
 // Continuous white-noise intensities of the Kalman filter's process model (the tuning) and
 // the measurement noise. Units: (m/s²)²/Hz etc. given as their square roots.
+// Defaults tuned on the closed loop with the default sensors (docs/maggy-control.md): a
+// larger acceleration noise makes the filter faster and the coil currents noisier (V2 steady
+// current RMS 0.33 A at 0.3 m/s²/√Hz, 0.075 A at 0.03), a smaller one slows the recovery.
 struct EstimatorNoise {
-  double acceleration_m_s2_per_sqrt_hz = 0.3;           // on ẍ, ÿ, z̈
-  double angular_acceleration_rad_s2_per_sqrt_hz = 30.0;  // on ψ̈, θ̈
-  double current_rate_a_s_per_sqrt_hz = 1.0;            // on di/dt (supply, R, L errors)
+  double acceleration_m_s2_per_sqrt_hz = 0.03;           // on ẍ, ÿ, z̈
+  double angular_acceleration_rad_s2_per_sqrt_hz = 1.0;  // on ψ̈, θ̈
+  double current_rate_a_s_per_sqrt_hz = 0.1;             // on di/dt (supply, R, L errors)
   // Per-axis measurement standard deviation (T); 0: from the sensor parameters,
   // √(σ_noise² + LSB²/12).
   double measurement_std_t = 0.0;
+  // Estimate a constant offset per sensor axis (sensor bias, base-field model error) as
+  // random-walk states; without them a 0.2 mT offset holds the V2 magnet 0.4 mm off centre
+  // on a constant current and 1 mT loses it (docs/maggy-control.md).
+  bool estimate_sensor_offsets = true;
+  double sensor_offset_t_per_sqrt_s = 1.0e-4;  // random-walk intensity of the offsets
 };
 
 struct DesignOptions {
@@ -95,14 +105,14 @@ struct DesignModel {
   Eigen::Matrix<double, 12, 12> plant_a;
   Eigen::Matrix<double, 12, 4> plant_b;
   std::vector<std::complex<double>> plant_eigenvalues;
-  Matrix a_continuous;            // 14×14: [[A_m, B_m], [0, −R/L]]
-  Matrix b_continuous;            // 14×4:  [[0], [V_s/(4096 L)]]
-  Matrix a;                       // Φ = e^{A h}
-  Matrix b;                       // Γ (ZOH)
-  Matrix c;                       // ny×14: ∂y/∂ξ (mechanical columns and the coil currents)
-  Matrix d_previous_duty;         // ny×4: the previous step's duty (SolenoidFieldTiming)
-  Matrix field_per_amp;           // ny×4: ∂y/∂i, the solenoids' own field at the sensors
-  Eigen::VectorXd y0;             // field at the equilibrium, zero currents (T)
+  Matrix a_continuous;     // 14×14: [[A_m, B_m], [0, −R/L]]
+  Matrix b_continuous;     // 14×4:  [[0], [V_s/(4096 L)]]
+  Matrix a;                // Φ = e^{A h}
+  Matrix b;                // Γ (ZOH)
+  Matrix c;                // ny×14: ∂y/∂ξ (mechanical columns and the coil currents)
+  Matrix d_previous_duty;  // ny×4: the previous step's duty (SolenoidFieldTiming)
+  Matrix field_per_amp;    // ny×4: ∂y/∂i, the solenoids' own field at the sensors
+  Eigen::VectorXd y0;      // field at the equilibrium, zero currents (T)
   std::vector<Eigen::Vector3d> sensor_positions_m;
   double sample_period_s = 0.0;
 };
@@ -144,15 +154,17 @@ struct ControllerDesign {
   std::vector<Eigen::Vector3d> sensor_positions_m;  // informational
   SolenoidFieldTiming solenoid_field_timing = SolenoidFieldTiming::kPreviousStepMean;
   double equilibrium_z_m = 0.0;
-  Eigen::VectorXd x0;  // design state at the equilibrium (n)
+  Eigen::VectorXd x0;  // estimator state at the equilibrium (offsets 0)
   Eigen::VectorXd u0;  // duties at the equilibrium (4)
   Eigen::VectorXd y0;  // field at the equilibrium (3·sensor_count)
-  // Estimator model, deviations from (x0, u0, y0):
-  //   ξ_{k+1} = A ξ_k + B d_k,  y_k = C ξ_k + D_prev d_{k−1}
+  // Estimator model, deviations from (x0, u0, y0), state ξ_e = [ξ (control_state_count);
+  // sensor offsets (0 or 3·sensor_count)]:
+  //   ξ_e,k+1 = A ξ_e,k + B d_k,  y_k = C ξ_e,k + D_prev d_{k−1}
   Matrix a, b, c, d_previous_duty;
+  std::size_t control_state_count = kDesignStates;  // the leading states the LQR acts on
   // Current-estimator (filtered) Kalman gain: ξ̂_{k|k} = ξ̂_{k|k−1} + M (y_k − ŷ_k).
   Matrix kalman_gain;
-  // d_k = u0 − K [ξ̂_{k|k} − x0; d_{k−1} − u0; …; d_{k−D} − u0].
+  // d_k = u0 − K [ξ̂_{k|k} − x0 (the control states); d_{k−1} − u0; …; d_{k−D} − u0].
   Matrix lqr_gain;
   double duty_limit = kPwmFullScale;
   double current_limit_a = 1.1;
@@ -165,13 +177,13 @@ struct ControllerDesign {
   // Diagnostics (z-plane eigenvalues and the Riccati solutions' quality).
   std::vector<std::complex<double>> open_loop_eigenvalues;
   std::vector<std::complex<double>> closed_loop_eigenvalues;  // A_D − B_D K (with the delay chain)
-  std::vector<std::complex<double>> estimator_eigenvalues;    // (I − M C) A
+  std::vector<std::complex<double>> estimator_eigenvalues;    // (I − M C) A, offsets included
   double lqr_dare_residual = 0.0;
   double kalman_dare_residual = 0.0;
   int lqr_dare_iterations = 0;
   int kalman_dare_iterations = 0;
 
-  std::size_t state_count() const { return static_cast<std::size_t>(a.rows()); }
+  std::size_t state_count() const { return static_cast<std::size_t>(a.rows()); }  // estimator
   std::size_t output_count() const { return static_cast<std::size_t>(c.rows()); }
 };
 

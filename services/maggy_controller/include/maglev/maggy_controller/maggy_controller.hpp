@@ -3,12 +3,13 @@
 // measurement model, the solenoids' own field compensated) and an LQR state feedback, both
 // from a ControllerDesign file (design.hpp). It knows nothing else about the plant.
 //
-// Per period k (the lockstep's output phase):
+// Per period k (the lockstep's output phase), ξ̂ = [design states; sensor offsets]:
 //   predict   ξ̂⁻_k = A ξ̂_{k−1} + B (p_{k−1} − u0)       p = the duty actually applied
 //             (coil currents clipped at the driver's limit, which the linear model lacks)
 //   update    ξ̂_k = ξ̂⁻_k + M (y_k − y0 − C ξ̂⁻_k − D_prev (p_{k−1} − u0))
 //             skipped (predict only) when any sensor reports a dropout or saturation
-//   command   c_k = u0 − K [ξ̂_k; c_{k−1} − u0; …; c_{k−D} − u0], rounded, clamped to ±4096
+//   command   c_k = u0 − K [ξ̂_k (control states); c_{k−1} − u0; …; c_{k−D} − u0], rounded,
+//             clamped to ±4096
 //   publish   p_k = c_{k−D} (u0 for k < D)
 // (ξ̂ in deviations from x0.) In full-state mode the mechanical states come from MagnetTruth
 // instead (a test mode: the rig has no such signal) and the coil currents from the same
@@ -29,12 +30,21 @@ enum class EstimatorMode {
   kFullState,     // tests: the plant's true state (MagnetTruth) for x, y, z, ψ, θ and rates
 };
 
+// How the estimate starts, from the first usable reading.
+enum class StartEstimate {
+  kEquilibrium,  // ξ̂ = x0, offsets 0: the filter finds everything
+  kFitPosition,  // x, y, z by least squares on the reading (level, at rest), offsets 0
+  // The magnet is taken to be at the equilibrium and the whole residual y − y0 to be sensor
+  // offset (a calibration start; needs the design's offset states). For a rig or a plant
+  // model whose base field differs from the design's (fast vs accurate: 4.9 mT at the V2
+  // off-axis sensors) when the magnet starts where it floats.
+  kOffsetsFromFirstReading,
+};
+
 struct MaggyControllerConfig {
   ControllerDesign design;
   EstimatorMode mode = EstimatorMode::kFieldSensors;
-  // Start the estimate from a least-squares fit of the position states to the first usable
-  // reading (x̂ = x0 + C_p⁺(y − ŷ)) instead of the equilibrium.
-  bool initialise_from_first_reading = true;
+  StartEstimate start = StartEstimate::kFitPosition;
 };
 
 // The control law without the component wrapper.
@@ -61,16 +71,17 @@ class MaggyControlLaw {
   void initialise_from(const Eigen::VectorXd& y);
 
   ControllerDesign design_;
-  bool initialise_from_first_reading_ = true;
-  Eigen::Index n_ = 0;
+  StartEstimate start_ = StartEstimate::kFitPosition;
+  Eigen::Index n_ = 0;   // estimator states
+  Eigen::Index nc_ = 0;  // control states (the LQR's, before the delay chain)
   Eigen::Index ny_ = 0;
-  Matrix position_fit_;            // C_p⁺ (5 × ny): least squares on the position columns
-  Eigen::VectorXd estimate_;       // ξ̂ − x0
-  Eigen::VectorXd predicted_;      // scratch
-  Eigen::VectorXd measurement_;    // scratch
+  Matrix position_fit_;          // C_p⁺ (3 × ny): least squares on the x, y, z columns
+  Eigen::VectorXd estimate_;     // ξ̂ − x0
+  Eigen::VectorXd predicted_;    // scratch
+  Eigen::VectorXd measurement_;  // scratch
   Eigen::VectorXd innovation_;
   Eigen::VectorXd feedback_state_;  // [ξ̂; c − u0 history]
-  Eigen::VectorXd applied_;        // p_{k−1} − u0
+  Eigen::VectorXd applied_;         // p_{k−1} − u0
   // The last D commands c_{k−D} … c_{k−1} (oldest first), waiting out the delay; also the
   // LQR's delay-chain states.
   std::deque<PwmDuties> publish_line_;

@@ -31,9 +31,9 @@ Discretisation discretise_zoh(const Matrix& a, const Matrix& b, double h_s);
 Matrix discrete_process_noise(const Matrix& a, const Matrix& g, const Matrix& qc, double h_s);
 
 struct DareOptions {
-  int max_iterations = 200;   // doubling steps (each doubles the horizon)
-  double tolerance = 1e-13;   // stop when ‖X_{k+1} − X_k‖_F <= tolerance·‖X_{k+1}‖_F
-                              // (or when the change stops shrinking below 1e-9: rounding)
+  int max_iterations = 200;  // doubling steps (each doubles the horizon)
+  double tolerance = 1e-13;  // stop when ‖X_{k+1} − X_k‖_F <= tolerance·‖X_{k+1}‖_F
+                             // (or when the change stops shrinking below 1e-9: rounding)
 };
 
 struct DareSolution {
@@ -54,8 +54,8 @@ struct DareSolution {
 // stabilising X (the rate is ρ(A − BK)^{2^k}). A need not be invertible (a delay chain is
 // fine). Throws std::invalid_argument on shape errors, std::runtime_error when W_k is
 // singular or no convergence.
-DareSolution solve_dare_doubling(const Matrix& a, const Matrix& b, const Matrix& q,
-                                 const Matrix& r, const DareOptions& options = {});
+DareSolution solve_dare_doubling(const Matrix& a, const Matrix& b, const Matrix& q, const Matrix& r,
+                                 const DareOptions& options = {});
 
 // Plain Riccati (value) iteration X_{k+1} = AᵀX_kA − AᵀX_kB(R + BᵀX_kB)⁻¹BᵀX_kA + Q from
 // X_0 = Q: linear convergence at ρ(A − BK)². Slow but a different algorithm: the check.
