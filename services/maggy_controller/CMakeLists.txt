@@ -30,7 +30,7 @@ add_executable(maglev-design ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/app/design_cli.cpp)
 set_target_properties(maglev-design PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(maglev-design PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
-target_link_libraries(maglev-design PRIVATE maglev_maggy_controller)
+target_link_libraries(maglev-design PRIVATE maglev_maggy_controller maglev_scenario fmt::fmt)
 target_compile_definitions(maglev-design PRIVATE MAGLEV_VERSION="${MAGLEV_GIT_DESCRIBE}")
 maggy_controller_warnings(maglev-design)
 

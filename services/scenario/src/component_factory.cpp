@@ -27,6 +27,14 @@ std::unique_ptr<Component> instantiate(const Participant& participant, const Sce
           to_controller_parameters(participant.bogie_controller()));
     case Participant::kMaggyPlant:
       return std::make_unique<maggy::MaggyPlant>(to_maggy_plant_config(participant.maggy_plant()));
+    case Participant::kFieldSensors:
+      return std::make_unique<field_sensors::FieldSensorArray>(
+          to_field_sensor_array_config(participant.field_sensors(), scenario_seed, participant.name()));
+    case Participant::kHbridgeAmplifier:
+      return std::make_unique<hbridge::HBridgeAmplifier>(to_hbridge_config(participant.hbridge_amplifier()));
+    case Participant::kMaggyController:
+      return std::make_unique<maggy_controller::MaggyController>(
+          to_maggy_controller_config(participant.maggy_controller()));
     case Participant::kReplay: {
       recording::ReplayConfig config;
       config.file = participant.replay().file();
@@ -58,6 +66,12 @@ std::string_view component_kind(const Participant& participant) {
       return "replay";
     case Participant::kMaggyPlant:
       return "maggy_plant";
+    case Participant::kFieldSensors:
+      return "field_sensors";
+    case Participant::kHbridgeAmplifier:
+      return "hbridge_amplifier";
+    case Participant::kMaggyController:
+      return "maggy_controller";
     case Participant::COMPONENT_NOT_SET:
       break;
   }
@@ -66,9 +80,9 @@ std::string_view component_kind(const Participant& participant) {
 
 std::string_view executable_for_kind(std::string_view kind) {
   if (kind == "bogie_plant" || kind == "maggy_plant") return "maglev-plant";
-  if (kind == "gap_sensors") return "maglev-sensors";
-  if (kind == "coil_amplifier") return "maglev-amplifier";
-  if (kind == "bogie_controller") return "maglev-controller";
+  if (kind == "gap_sensors" || kind == "field_sensors") return "maglev-sensors";
+  if (kind == "coil_amplifier" || kind == "hbridge_amplifier") return "maglev-amplifier";
+  if (kind == "bogie_controller" || kind == "maggy_controller") return "maglev-controller";
   if (kind == "replay") return "maglev-replay";
   return "";
 }

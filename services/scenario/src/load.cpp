@@ -147,7 +147,7 @@ std::string read_file(const std::filesystem::path& path) {
 
 }  // namespace
 
-LoadedScenario parse_scenario(std::string_view text, std::string file_label) {
+LoadedScenario parse_scenario(std::string_view text, std::string file_label, PlanMode mode) {
   if (text.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     throw ScenarioError(Diagnostic{file_label, 0, 0, "", "scenario text is too large"});
   }
@@ -188,12 +188,13 @@ LoadedScenario parse_scenario(std::string_view text, std::string file_label) {
   detail::DiagnosticSink sink(loaded.file_label, loaded.scenario, loaded.locations);
   detail::validate(loaded.scenario, sink);
   sink.throw_if_errors();
-  loaded.plan = detail::build_plan(loaded.scenario, loaded.locations, loaded.file_label);
+  if (mode == PlanMode::kBuild)
+    loaded.plan = detail::build_plan(loaded.scenario, loaded.locations, loaded.file_label);
   return loaded;
 }
 
-LoadedScenario load_scenario(const std::filesystem::path& path) {
-  LoadedScenario loaded = parse_scenario(read_file(path), path.string());
+LoadedScenario load_scenario(const std::filesystem::path& path, PlanMode mode) {
+  LoadedScenario loaded = parse_scenario(read_file(path), path.string(), mode);
   loaded.path = path;
   return loaded;
 }

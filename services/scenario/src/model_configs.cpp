@@ -223,4 +223,53 @@ maggy::MaggyPlantConfig to_maggy_plant_config(const MaggyPlant& plant) {
   return config;
 }
 
+field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(const FieldSensors& sensors,
+                                                                   std::uint64_t scenario_seed,
+                                                                   std::string_view participant_name) {
+  field_sensors::FieldSensorArrayConfig config;
+  config.seed = derive_seed(scenario_seed, participant_name, 0);
+  for (std::size_t i = 0; i < kFieldSensors; ++i) {
+    FieldSensor merged = sensors.all();
+    for (const IndexedFieldSensor& entry : sensors.sensor())
+      if (entry.index() == i + 1) merged.MergeFrom(entry.sensor());
+    auto& p = config.sensors[i];
+    p.range_t = merged.range_t();
+    p.quantization_bits = static_cast<int>(merged.quantization_bits());
+    p.lsb_t = merged.lsb_t();
+    p.noise_std_t = merged.noise_std_t();
+    p.bias_t = {merged.bias_x_t(), merged.bias_y_t(), merged.bias_z_t()};
+    p.drift_std_t_per_sqrt_s = merged.drift_std_t_per_sqrt_s();
+    p.latency_samples = merged.latency_samples();
+    p.dropout_probability = merged.dropout_probability();
+  }
+  return config;
+}
+
+hbridge::HBridgeAmplifierConfig to_hbridge_config(const HBridgeAmplifier& amplifier) {
+  hbridge::HBridgeAmplifierConfig config;
+  for (auto& channel : config.channels) {
+    const HBridgeChannel& c = amplifier.channel();
+    channel.supply_v = c.supply_v();
+    channel.resistance_ohm = c.resistance_ohm();
+    channel.inductance_h = c.inductance_h();
+    channel.current_limit_a = c.current_limit_a();
+  }
+  return config;
+}
+
+maggy_controller::MaggyControllerConfig to_maggy_controller_config(const MaggyController& controller) {
+  maggy_controller::MaggyControllerConfig config;
+  try {
+    config.design = maggy_controller::load_design(controller.design_file());
+  } catch (const std::exception& error) {
+    throw std::invalid_argument(std::string(error.what()) +
+                                " (write it with: maglev-design --scenario THIS_SCENARIO)");
+  }
+  config.mode = controller.estimator() == MaggyController::FULL_STATE ? maggy_controller::EstimatorMode::kFullState
+                                                                      : maggy_controller::EstimatorMode::kFieldSensors;
+  config.start = controller.initialise_from_first_reading() ? maggy_controller::StartEstimate::kFitPosition
+                                                            : maggy_controller::StartEstimate::kEquilibrium;
+  return config;
+}
+
 }  // namespace maglev::scenario

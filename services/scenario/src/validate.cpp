@@ -145,6 +145,18 @@ void check_wave(Checker& check, const Message& disturbance, const std::string& k
   }
 }
 
+void check_field_sensor(Checker& check, const FieldSensor& sensor, const std::string& key) {
+  check.positive(key, "range_t", sensor.range_t());
+  check.int_in_range(key, "quantization_bits", sensor.quantization_bits(), 0, 32);
+  check.non_negative(key, "lsb_t", sensor.lsb_t());
+  check.non_negative(key, "noise_std_t", sensor.noise_std_t());
+  check.finite(key, "bias_x_t", sensor.bias_x_t());
+  check.finite(key, "bias_y_t", sensor.bias_y_t());
+  check.finite(key, "bias_z_t", sensor.bias_z_t());
+  check.non_negative(key, "drift_std_t_per_sqrt_s", sensor.drift_std_t_per_sqrt_s());
+  check.in_range(key, "dropout_probability", sensor.dropout_probability(), 0.0, 1.0);
+}
+
 void check_maggy_plant(Checker& check, const MaggyPlant& plant, const std::string& key) {
   check.int_in_range(key, "points", plant.points(), 3, 100000);
   check.int_in_range(key, "substeps", plant.substeps(), 1, 1000000);
@@ -380,7 +392,8 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
       case Participant::COMPONENT_NOT_SET:
         check.error(key, "participant '" + participant.name() +
                              "' has no component: expected one of bogie_plant, gap_sensors, "
-                             "coil_amplifier, bogie_controller, replay, maggy_plant");
+                             "coil_amplifier, bogie_controller, replay, maggy_plant, field_sensors, "
+                             "hbridge_amplifier, maggy_controller");
         break;
       case Participant::kBogiePlant:
         check_bogie_plant(check, participant.bogie_plant(), join_path(key, "bogie_plant"));
@@ -398,6 +411,38 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
       case Participant::kMaggyPlant:
         check_maggy_plant(check, participant.maggy_plant(), join_path(key, "maggy_plant"));
         break;
+      case Participant::kFieldSensors: {
+        const std::string sensors_key = join_path(key, "field_sensors");
+        check_field_sensor(check, participant.field_sensors().all(), join_path(sensors_key, "all"));
+        for (int s = 0; s < participant.field_sensors().sensor_size(); ++s) {
+          const auto& entry = participant.field_sensors().sensor(s);
+          const std::string entry_key = join_path(sensors_key, "sensor[" + std::to_string(s) + "]");
+          check.int_in_range(entry_key, "index", entry.index(), 1, kFieldSensors);
+          check_field_sensor(check, entry.sensor(), join_path(entry_key, "sensor"));
+        }
+        break;
+      }
+      case Participant::kHbridgeAmplifier: {
+        const auto& c = participant.hbridge_amplifier().channel();
+        const std::string channel_key = join_path(join_path(key, "hbridge_amplifier"), "channel");
+        check.positive(channel_key, "supply_v", c.supply_v());
+        check.positive(channel_key, "resistance_ohm", c.resistance_ohm());
+        check.positive(channel_key, "inductance_h", c.inductance_h());
+        check.positive(channel_key, "current_limit_a", c.current_limit_a());
+        break;
+      }
+      case Participant::kMaggyController: {
+        const auto& c = participant.maggy_controller();
+        const std::string controller_key = join_path(key, "maggy_controller");
+        if (!c.has_design_file() || c.design_file().empty())
+          check.error(join_path(controller_key, "design_file"),
+                      std::string(kMissing) + " (write one with: maglev-design --scenario THIS_FILE)");
+        if (c.has_duty_weight()) check.positive(controller_key, "duty_weight", c.duty_weight());
+        if (c.has_estimator_acceleration_m_s2_per_sqrt_hz())
+          check.positive(controller_key, "estimator_acceleration_m_s2_per_sqrt_hz",
+                         c.estimator_acceleration_m_s2_per_sqrt_hz());
+        break;
+      }
       case Participant::kReplay: {
         const auto& replay = participant.replay();
         const std::string replay_key = join_path(key, "replay");

@@ -21,11 +21,13 @@ std::vector<std::filesystem::path> shipped_scenarios() {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(kSourceDir / "scenarios")) {
     if (entry.path().extension() != ".pbtxt") continue;
-    // A scenario that replays a recording needs that recording: the integration tests make
-    // one and run it (tests/integration/recording_test.cpp).
+    // A scenario that replays a recording needs that recording, and one with a Maggy
+    // controller its design file: the integration tests make them and run these
+    // (tests/integration/recording_test.cpp, maggy_test.cpp).
     std::ifstream in(entry.path());
     const std::string text((std::istreambuf_iterator<char>(in)), {});
     if (text.find("replay {") != std::string::npos) continue;
+    if (text.find("maggy_controller {") != std::string::npos) continue;
     files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());

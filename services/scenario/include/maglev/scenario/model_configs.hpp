@@ -7,7 +7,10 @@
 
 #include "maglev/amplifier/coil_amplifier.hpp"
 #include "maglev/controller/bogie_controller.hpp"
+#include "maglev/field_sensors/field_sensor_array.hpp"
+#include "maglev/hbridge/hbridge_amplifier.hpp"
 #include "maglev/maggy/maggy_plant.hpp"
+#include "maglev/maggy_controller/maggy_controller.hpp"
 #include "maglev/plant/bogie_plant.hpp"
 #include "maglev/sensors/gap_sensor_array.hpp"
 #include "scenario.pb.h"
@@ -33,5 +36,13 @@ controller::BogieControllerParameters to_controller_parameters(const BogieContro
 
 // The magnet plant: a shipped parameter set (V2, V4) with the scenario's numerical options.
 maggy::MaggyPlantConfig to_maggy_plant_config(const MaggyPlant& plant);
+
+// Per-sensor fields merged over `all`; seed = derive_seed(scenario_seed, participant_name, 0).
+field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(const FieldSensors& sensors,
+                                                                   std::uint64_t scenario_seed,
+                                                                   std::string_view participant_name);
+hbridge::HBridgeAmplifierConfig to_hbridge_config(const HBridgeAmplifier& amplifier);
+// Reads the design file (throws std::invalid_argument when it is missing or malformed).
+maggy_controller::MaggyControllerConfig to_maggy_controller_config(const MaggyController& controller);
 
 }  // namespace maglev::scenario

@@ -24,11 +24,16 @@ struct LoadedScenario {
   ScenarioPlan plan;
 };
 
+// Whether loading builds the plan (which constructs every component once). Tools that only
+// read a scenario's settings (maglev-design, before the design file it writes exists) skip it.
+enum class PlanMode { kBuild, kSkip };
+
 // Reads, parses, validates and plans. Throws ScenarioError (a missing or unreadable file
 // names the file).
-LoadedScenario load_scenario(const std::filesystem::path& path);
+LoadedScenario load_scenario(const std::filesystem::path& path, PlanMode mode = PlanMode::kBuild);
 // The same from text; `file_label` names the source in diagnostics.
-LoadedScenario parse_scenario(std::string_view text, std::string file_label);
+LoadedScenario parse_scenario(std::string_view text, std::string file_label,
+                              PlanMode mode = PlanMode::kBuild);
 
 // The lockstep settings with the schema defaults filled in.
 struct LockstepSettings {

@@ -1,0 +1,87 @@
+// The Maggy loop end to end: design, distributed run (plant, field sensors, controller,
+// H-bridge, clock, recorder), fused run, the levitation criterion.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "process_runner.hpp"
+
+namespace maglev::testing {
+namespace {
+
+using std::chrono::seconds;
+
+std::string bin(const std::string& name) { return (bin_dir() / name).string(); }
+
+// The shipped scenario with its design file in `dir`, designed.
+std::filesystem::path designed(const TempDir& dir, const std::string& name) {
+  const auto design = dir.path(name + ".design.json");
+  std::string text = scenario_variant(source_dir() / "scenarios" / (name + ".pbtxt"),
+                                      {{"design_file", "\"" + design.string() + "\""}});
+  const auto file = dir.write(name + ".pbtxt", text);
+  const auto r = run_command({bin("maglev-design"), "--scenario", file.string()}, seconds(120));
+  if (r.exit_code != 0) throw std::runtime_error("maglev-design failed:\n" + r.out + r.err);
+  return file;
+}
+
+// Levitated: no failure (a touchdown or a magnet leaving the rig stops the run), and
+// |x|, |y| < 5 mm and |z − z0| < 5 mm throughout; settled: back within 0.2 mm of the axis.
+void expect_levitated(const nlohmann::json& summary) {
+  const auto& magnet = summary["metrics"]["magnet"];
+  EXPECT_LT(magnet["lateral"]["peak"].get<double>(), 5e-3);
+  EXPECT_LT(std::abs(magnet["dof"]["z"]["peak_deviation"].get<double>()), 5e-3);
+  EXPECT_LT(magnet["lateral"]["final"].get<double>(), 0.2e-3);
+  EXPECT_EQ(summary["metrics"]["field_sensors"]["samples"], summary["steps"]);
+}
+
+TEST(Maggy, HoversFromATwoMillimetreOffsetDistributedAndFused) {
+  TempDir dir;
+  const auto file = designed(dir, "maggy_hover");
+  const auto r = run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(test_domain(40)),
+                              "--record", dir.path("hover.mcap").string(), "--summary-json",
+                              dir.path("d.json").string()},
+                             seconds(180));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto distributed = read_json(dir.path("d.json"));
+  EXPECT_EQ(distributed["steps"], 7500);
+  expect_levitated(distributed);
+  EXPECT_NEAR(distributed["metrics"]["magnet"]["lateral"]["peak"].get<double>(), 2e-3, 1e-5);  // the start
+  const auto f = run_command({bin("maglev-run"), file.string(), "--fused", "--summary-json", dir.path("f.json").string()},
+                             seconds(120));
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const auto fused = read_json(dir.path("f.json"));
+  EXPECT_EQ(fused["digest"], distributed["digest"]);
+  EXPECT_EQ(fused["metrics"]["magnet"], distributed["metrics"]["magnet"]);
+  // The recording has the rig's topics and its summary is the run's.
+  const auto s = run_command({bin("maglev-rec"), "summary", dir.path("hover.mcap").string(), "--json"}, seconds(60));
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(nlohmann::json::parse(s.out)["digest"], distributed["digest"]);
+}
+
+TEST(Maggy, RecoversFromALateralImpulse) {
+  TempDir dir;
+  const auto file = designed(dir, "maggy_impulse");
+  const auto r = run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(test_domain(41)),
+                              "--summary-json", dir.path("d.json").string()},
+                             seconds(180));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = read_json(dir.path("d.json"));
+  expect_levitated(summary);
+  // The impulse did move it: 5 cm/s at 0.2 s.
+  EXPECT_GT(summary["metrics"]["magnet"]["lateral"]["peak"].get<double>(), 0.5e-3);
+  EXPECT_GT(summary["metrics"]["magnet"]["dof"]["x"]["peak_time_s"].get<double>(), 0.2);
+}
+
+TEST(Maggy, WithoutItsDesignFileTheScenarioSaysHowToMakeOne) {
+  TempDir dir;
+  const auto file = dir.write("nodesign.pbtxt",
+                              scenario_variant(source_dir() / "scenarios" / "maggy_hover.pbtxt",
+                                               {{"design_file", "\"" + dir.path("none.json").string() + "\""}}));
+  const auto r = run_command({bin("maglev-run"), file.string()}, seconds(60));
+  EXPECT_EQ(r.exit_code, 4);
+  EXPECT_NE(r.err.find("nodesign.pbtxt:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace maglev::testing
