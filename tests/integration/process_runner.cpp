@@ -120,6 +120,10 @@ std::vector<int> find_processes(const std::vector<std::string>& needles) {
   return pids;
 }
 
-int test_domain(int offset) { return 100 + static_cast<int>(getpid() % 100) + offset; }
+int test_domain(int offset) {
+  // Spread over the valid domains 10..229 (DDS allows 0..232): tests running at the same
+  // time have different pids, so they land on different domains.
+  return 10 + static_cast<int>((static_cast<long>(getpid()) + 97L * offset) % 220);
+}
 
 }  // namespace maglev::testing
