@@ -227,9 +227,10 @@ nlohmann::json RunObserver::partial() const {
 }
 
 nlohmann::json merge_partial_metrics(const std::vector<nlohmann::json>& partials) {
+  // Sections are unions; a section several participants contribute to (realtime: one entry
+  // per participant) merges key by key.
   nlohmann::json merged = nlohmann::json::object();
-  for (const auto& partial : partials)
-    for (const auto& [key, section] : partial.items()) merged[key] = section;
+  for (const auto& partial : partials) merged.merge_patch(partial);
   return merged;
 }
 

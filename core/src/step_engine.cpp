@@ -78,6 +78,7 @@ std::size_t StepEngine::run() {
     const StepContext ctx = context(k);
     if (phase_ == Phase::kOutput) {
       if (next_step_ > granted_) break;
+      if (config_.skip_missing_steps && skip_to_available(k)) continue;
       if (!gather(k, true)) break;
       std::fill_n(written_.get(), outputs_.size(), std::uint8_t{0});
       OutputFrame out(outputs_, {written_.get(), outputs_.size()});
@@ -101,6 +102,27 @@ std::size_t StepEngine::run() {
     ++phases;
   }
   return phases;
+}
+
+bool StepEngine::skip_to_available(std::uint64_t k) {
+  // The earliest step any input's next sample allows, when some input has moved past k.
+  std::uint64_t resume = k;
+  for (std::size_t j = 0; j < inputs_.size(); ++j) {
+    auto& queue = inputs_[j];
+    const std::uint64_t wanted = (k / queue.producer_period) * queue.producer_period;
+    while (!queue.samples.empty() && queue.samples.front().first < wanted) queue.samples.pop_front();
+    if (!queue.samples.empty() && queue.samples.front().first > wanted)
+      resume = std::max(resume, queue.samples.front().first);
+  }
+  if (resume == k) return false;
+  // Onto this component's own period grid, at or after the sample.
+  const std::uint64_t period = config_.period_steps;
+  const std::uint64_t next = ((resume + period - 1) / period) * period;
+  skipped_ += (next - k) / period;
+  completed_ = std::min<std::int64_t>(static_cast<std::int64_t>(next) - 1, config_.final_step);
+  next_step_ = static_cast<std::int64_t>(next);
+  finished_ = next_step_ > config_.final_step;
+  return true;
 }
 
 bool StepEngine::blocked_on_grant() const {

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     clock.stall_timeout_s = args.number("stall-timeout").value_or(lockstep.stall_timeout_s);
     clock.progress_interval_s = args.number("progress-interval").value_or(1.0);
     clock.scenario_name = loaded.scenario.name();
+    clock.real_time = lockstep.real_time;
     if (args.flag("machine-progress")) {
       // The launcher reads these lines from our stdout and draws the progress line.
       clock.on_progress = [](const nlohmann::json& progress) {

@@ -6,6 +6,8 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
+#include <atomic>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
@@ -81,7 +83,7 @@ class Clock final : public DataReaderListener {
       record.writer = info.publication_handle;
       if (!status.summary_json().empty()) record.summary_json = status.summary_json();
     }
-    if (running_) extend_grant_locked();
+    if (running_ && !options_.real_time) extend_grant_locked();
     changed_.notify_all();
   }
 
@@ -105,6 +107,8 @@ class Clock final : public DataReaderListener {
   void publish_grant_locked(std::int64_t through, bool complete, bool abort,
                             const std::string& reason) {
     control::StepGrant grant;
+    grant.real_time(options_.real_time);
+    grant.start_wall_ns(start_wall_ns_);
     grant.run_id(options_.run_id);
     grant.through_step(through);
     grant.final_step(options_.final_step);
@@ -153,9 +157,11 @@ class Clock final : public DataReaderListener {
     const double steps_per_s = wall_s > 0 ? static_cast<double>(step + 1) / wall_s : 0.0;
     const double rtf = wall_s > 0 ? sim_s / wall_s : 0.0;
     if (options_.on_progress) {
-      options_.on_progress({{"step", step + 1}, {"total", total}, {"sim_time_s", sim_s},
-                            {"wall_time_s", wall_s}, {"steps_per_s", steps_per_s},
-                            {"real_time_factor", rtf}});
+      nlohmann::json line = {{"step", step + 1}, {"total", total}, {"sim_time_s", sim_s},
+                             {"wall_time_s", wall_s}, {"steps_per_s", steps_per_s},
+                             {"real_time_factor", rtf}};
+      if (options_.real_time) line["pacing"] = pacing_json_locked();
+      options_.on_progress(line);
     } else {
       spdlog::info("step {}/{} ({:.0f} %), sim {:.3f} s, {:.0f} steps/s, {:.2f}x real time",
                    step + 1, total, 100.0 * static_cast<double>(step + 1) / static_cast<double>(total),
@@ -163,8 +169,41 @@ class Clock final : public DataReaderListener {
     }
   }
 
+  // Real time: grants step k at its deadline; records how late each grant went out.
+  void pace() {
+    const auto h = std::chrono::nanoseconds(options_.base_step_ns);
+    for (std::int64_t k = 0; k <= options_.final_step && !stop_pacing_.load(); ++k) {
+      const auto deadline = pacing_start_ + k * h;
+      std::this_thread::sleep_until(deadline);
+      const double late_us = std::chrono::duration<double, std::micro>(SteadyClock::now() - deadline).count();
+      const std::lock_guard lock(mutex_);
+      if (stop_pacing_.load()) return;
+      pacing_lateness_us_.push_back(late_us);
+      if (late_us > std::chrono::duration<double, std::micro>(h).count()) ++pacing_overruns_;
+      granted_ = k;
+      publish_grant_locked(k, false, false, "");
+    }
+  }
+
+  nlohmann::json pacing_json_locked() const {
+    if (pacing_lateness_us_.empty()) return nlohmann::json::object();
+    std::vector<double> sorted = pacing_lateness_us_;
+    std::sort(sorted.begin(), sorted.end());
+    const auto at = [&](double q) { return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+    return {{"grants", sorted.size()},
+            {"jitter_p50_us", at(0.5)},
+            {"jitter_p99_us", at(0.99)},
+            {"jitter_max_us", sorted.back()},
+            {"overruns", pacing_overruns_}};
+  }
+
   ClockOptions options_;
   std::map<std::string, ParticipantRecord> table_;
+  std::atomic<bool> stop_pacing_{false};
+  SteadyClock::time_point pacing_start_;
+  std::int64_t start_wall_ns_ = 0;
+  std::vector<double> pacing_lateness_us_;
+  std::uint64_t pacing_overruns_ = 0;
   std::set<std::string> strangers_;
   std::mutex mutex_;
   std::condition_variable changed_;
@@ -224,7 +263,33 @@ int Clock::run(nlohmann::json& result) {
   // 2. Run.
   const auto run_started = SteadyClock::now();
   running_ = true;
-  extend_grant_locked();
+  std::thread pacer;
+  if (options_.real_time) {
+    // Step 0 a little ahead, so that every participant has the start time before it is due.
+    const auto lead = std::chrono::milliseconds(50);
+    pacing_start_ = SteadyClock::now() + lead;
+    start_wall_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         (std::chrono::system_clock::now() + lead).time_since_epoch())
+                         .count();
+    pacer = std::thread([this] { pace(); });
+  } else {
+    extend_grant_locked();
+  }
+  // The pacer stops (and is joined) however this function returns.
+  struct PacerGuard {
+    std::atomic<bool>& stop;
+    std::thread& thread;
+    std::unique_lock<std::mutex>& lock;
+    ~PacerGuard() {
+      stop.store(true);
+      if (thread.joinable()) {
+        const bool held = lock.owns_lock();
+        if (held) lock.unlock();
+        thread.join();
+        if (held) lock.lock();
+      }
+    }
+  } pacer_guard{stop_pacing_, pacer, lock};
   auto last_progress = run_started;
   auto last_change = run_started;
   std::int64_t last_min = min_completed_locked();
@@ -273,6 +338,7 @@ int Clock::run(nlohmann::json& result) {
   }
   const double wall_s = seconds_since(run_started);
   print_progress(options_.final_step, wall_s);
+  if (options_.real_time) result["realtime_clock"] = pacing_json_locked();
 
   // 3. Result: digests, partial summaries, and tell everyone to go.
   std::map<std::string, std::uint64_t> digests;

@@ -68,6 +68,10 @@ class ProgressLine {
                         100.0 * p.value("step", 0.0) / std::max(1.0, p.value("total", 1.0)),
                         p.value("sim_time_s", 0.0), p.value("real_time_factor", 0.0),
                         p.value("steps_per_s", 0.0));
+    if (p.contains("pacing") && p["pacing"].contains("jitter_p99_us"))
+      text_ += fmt::format("  jitter p50/p99/max {:.0f}/{:.0f}/{:.0f} µs, {} overruns",
+                           p["pacing"].value("jitter_p50_us", 0.0), p["pacing"].value("jitter_p99_us", 0.0),
+                           p["pacing"].value("jitter_max_us", 0.0), p["pacing"].value("overruns", 0));
     if (tty_) {
       draw();
     } else if (SteadyClock::now() - last_plain_ > std::chrono::seconds(5) ||

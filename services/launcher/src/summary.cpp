@@ -37,6 +37,18 @@ std::string format_summary(const nlohmann::json& result) {
                       number(result, "sim_time_s"), number(result, "wall_time_s"),
                       number(result, "steps_per_s"), number(result, "real_time_factor"));
   text += fmt::format("digest {}\n", result.value("digest", std::string("-")));
+  if (result.contains("realtime_clock") && result["realtime_clock"].contains("jitter_p99_us")) {
+    const auto& pacing = result["realtime_clock"];
+    text += fmt::format("  real time: step start jitter p50 {:.0f} µs, p99 {:.0f} µs, max {:.0f} µs; {:.0f} overruns\n",
+                        number(pacing, "jitter_p50_us"), number(pacing, "jitter_p99_us"),
+                        number(pacing, "jitter_max_us"), number(pacing, "overruns"));
+  }
+  if (result.contains("metrics") && result["metrics"].contains("realtime")) {
+    for (const auto& [name, late] : result["metrics"]["realtime"].items())
+      text += fmt::format("  real time: {} finished {:.0f} of {:.0f} steps late (lateness p50 {:.0f} µs, p99 {:.0f} µs, max {:.0f} µs)\n",
+                          name, number(late, "late_steps"), number(late, "steps"), number(late, "lateness_p50_us"),
+                          number(late, "lateness_p99_us"), number(late, "lateness_max_us"));
+  }
   const auto& metrics = result.contains("metrics") ? result["metrics"] : nlohmann::json::object();
   if (metrics.contains("bogie")) {
     const auto& bogie = metrics["bogie"];
@@ -117,7 +129,7 @@ nlohmann::json summary_json(const nlohmann::json& result) {
   nlohmann::json out;
   for (const char* key : {"scenario", "mode", "run_id", "status", "message", "failed_participant",
                           "steps", "sim_time_s", "wall_time_s", "steps_per_s", "real_time_factor",
-                          "digest", "participants", "metrics"})
+                          "digest", "participants", "metrics", "realtime_clock"})
     if (result.contains(key)) out[key] = result[key];
   return out;
 }

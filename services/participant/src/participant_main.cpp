@@ -58,6 +58,8 @@ int participant_main(int argc, char** argv, std::string_view program,
     host.ready_timeout_s = lockstep.ready_timeout_s;
     host.stall_timeout_s = lockstep.stall_timeout_s;
     host.record_batches = settings.record && settings.record->batched;
+    host.real_time = lockstep.real_time;
+    host.engine.skip_missing_steps = lockstep.real_time;
 
     auto component = scenario::make_component(loaded, name);
     spdlog::debug("{} ({}) on domain {}, run {}, period {} steps", name, me.kind,

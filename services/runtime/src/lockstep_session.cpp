@@ -1,6 +1,9 @@
 #include "maglev/runtime/lockstep_session.hpp"
 
+#include <algorithm>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -25,7 +28,7 @@ class LockstepSession::GrantListener final : public DataReaderListener {
     while (reader->take_next_sample(&grant, &info) == ReturnCode_t::RETCODE_OK)
       if (info.valid_data)
         session_.on_grant(grant.through_step(), grant.complete(), grant.abort(), grant.reason(),
-                          grant.run_id());
+                          grant.run_id(), grant.start_wall_ns());
   }
 
  private:
@@ -52,9 +55,11 @@ LockstepSession::LockstepSession(DdsContext& dds, SessionOptions options, Lockst
 LockstepSession::~LockstepSession() = default;
 
 void LockstepSession::on_grant(std::int64_t through, bool complete, bool abort,
-                               const std::string& reason, std::uint32_t run_id) {
+                               const std::string& reason, std::uint32_t run_id,
+                               std::int64_t start_wall_ns) {
   const std::lock_guard lock(mutex_);
   if (run_id != options_.run_id) return;
+  if (start_wall_ns != 0) start_wall_ns_ = start_wall_ns;
   if (abort) {
     aborted_ = true;
     abort_reason_ = reason;
@@ -79,6 +84,15 @@ void LockstepSession::on_grant(std::int64_t through, bool complete, bool abort,
 void LockstepSession::after_change_locked() {
   const std::int64_t completed = task_.completed_step();
   if (completed != last_completed_) {
+    if (options_.real_time && start_wall_ns_ != 0 && completed >= 0) {
+      // Step `completed` should be done by the time step completed + 1 starts.
+      const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                              std::chrono::system_clock::now().time_since_epoch())
+                              .count();
+      const double late_us = static_cast<double>(now_ns - start_wall_ns_ - (completed + 1) * options_.base_step_ns) * 1e-3;
+      lateness_us_.push_back(late_us);
+      if (late_us > 0) ++late_steps_;
+    }
     last_completed_ = completed;
     last_activity_ = Clock::now();
   }
@@ -93,7 +107,9 @@ void LockstepSession::after_change_locked() {
   }
   // Twice per window, and whenever blocked on the grant, so the clock can always extend the
   // window (no deadlock) while few status messages are sent.
-  if (completed > last_reported_ && (completed >= next_report_at_ || task_.blocked_on_grant())) {
+  // (In real time every step waits for its grant: reporting then would be a status per step.)
+  const bool report_blocked = task_.blocked_on_grant() && !options_.real_time;
+  if (completed > last_reported_ && (completed >= next_report_at_ || report_blocked)) {
     task_.before_report();
     report_locked(control::RUNNING, "");
     next_report_at_ = completed + report_interval_;
@@ -109,7 +125,22 @@ void LockstepSession::report_locked(int state, const std::string& detail) {
   status.digest(task_.digest());
   status.samples_published(task_.samples_published());
   status.detail(detail);
-  if (state == control::DONE) status.summary_json(task_.summary_json());
+  if (state == control::DONE) {
+    nlohmann::json summary = nlohmann::json::object();
+    if (const std::string task_summary = task_.summary_json(); !task_summary.empty())
+      summary = nlohmann::json::parse(task_summary);
+    if (options_.real_time && !lateness_us_.empty()) {
+      std::vector<double> sorted = lateness_us_;
+      std::sort(sorted.begin(), sorted.end());
+      const auto at = [&](double q) { return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+      summary["realtime"][options_.name] = {{"steps", sorted.size()},
+                                            {"late_steps", late_steps_},
+                                            {"lateness_p50_us", at(0.5)},
+                                            {"lateness_p99_us", at(0.99)},
+                                            {"lateness_max_us", sorted.back()}};
+    }
+    status.summary_json(summary.dump());
+  }
   last_reported_ = task_.completed_step();
   if (!status_writer_->write(&status))
     spdlog::error("{}: could not publish its status", options_.name);

@@ -77,7 +77,11 @@ class ParticipantHost::Impl final : public LockstepTask {
       throw std::runtime_error("DDS write of the recorder's sample batch failed");
     batch_.samples().clear();
   }
-  std::string summary_json() const override { return observer_.partial().dump(); }
+  std::string summary_json() const override {
+    nlohmann::json summary = observer_.partial();
+    if (engine_.skipped_steps() > 0) summary["skipped_steps"][options_.name] = engine_.skipped_steps();
+    return summary.dump();
+  }
   void on_end(RunEnd how, const std::string&) override {
     if (how == RunEnd::kComplete)
       spdlog::debug("{}: done, {} samples, digest {}", options_.name, samples_published_,
@@ -177,7 +181,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
   session_ = std::make_unique<LockstepSession>(
       *dds_,
       SessionOptions{options_.name, options_.run_id, options_.window_steps, options_.ready_timeout_s,
-                     options_.stall_timeout_s},
+                     options_.stall_timeout_s, options_.real_time, options_.engine.base_step_ns},
       *this);
 }
 

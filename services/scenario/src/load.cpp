@@ -209,7 +209,8 @@ std::int64_t LockstepSettings::stall_timeout_ns() const {
 LockstepSettings effective_lockstep(const Scenario& scenario) {
   // proto2 getters return the schema defaults for unset fields and for an absent message.
   const Lockstep& lockstep = scenario.lockstep();
-  return {lockstep.window_steps(), lockstep.ready_timeout_s(), lockstep.stall_timeout_s()};
+  return {lockstep.window_steps(), lockstep.ready_timeout_s(), lockstep.stall_timeout_s(),
+          lockstep.mode() == Lockstep::REAL_TIME};
 }
 
 }  // namespace maglev::scenario

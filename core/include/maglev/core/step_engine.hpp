@@ -28,6 +28,9 @@ struct StepEngineConfig {
   std::uint32_t period_steps = 1;
   std::int64_t final_step = 0;                      // last base step of the run
   std::vector<std::uint32_t> input_producer_periods;  // one per input port
+  // Real time: when an input's sample for a step never comes (a rig record lost on the
+  // line), skip ahead to the next step that has one instead of failing. Counted.
+  bool skip_missing_steps = false;
 };
 
 // Thrown when the sample stream breaks the protocol (a missing or out-of-order step).
@@ -50,6 +53,7 @@ class StepEngine {
   std::size_t run();
 
   std::int64_t completed_step() const { return completed_; }
+  std::uint64_t skipped_steps() const { return skipped_; }
   std::int64_t granted_step() const { return granted_; }
   bool finished() const { return finished_; }
   bool blocked_on_grant() const;
@@ -68,6 +72,8 @@ class StepEngine {
   // The sample of input j for consumer step k, or nullptr while it has not arrived.
   const Signal* input_at(std::size_t j, std::uint64_t k);
   bool gather(std::uint64_t k, bool feedthrough_only);
+  // Skip mode: moves next_step_ past steps whose samples will never come; true if it did.
+  bool skip_to_available(std::uint64_t k);
   StepContext context(std::uint64_t k) const;
 
   Component& component_;
@@ -82,6 +88,7 @@ class StepEngine {
   std::int64_t granted_ = -1;
   Phase phase_ = Phase::kOutput;
   bool finished_ = false;
+  std::uint64_t skipped_ = 0;
 };
 
 }  // namespace maglev

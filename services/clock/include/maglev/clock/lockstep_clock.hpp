@@ -26,6 +26,10 @@ struct ClockOptions {
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
   double progress_interval_s = 1.0;
+  // Real time: step k is granted at t0 + k·base_step (absolute deadlines on the monotonic
+  // clock), whether or not everyone has finished step k − 1; lateness is measured and
+  // reported instead of waited for.
+  bool real_time = false;
   // Called with {step, total, sim_time_s, wall_time_s, steps_per_s, real_time_factor};
   // unset: progress goes to the log.
   std::function<void(const nlohmann::json&)> on_progress;

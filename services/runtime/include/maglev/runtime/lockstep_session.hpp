@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "maglev/runtime/dds_context.hpp"
 
@@ -45,6 +46,8 @@ struct SessionOptions {
   std::uint32_t window_steps = 64;  // progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
+  bool real_time = false;          // steps paced by the wall clock (no report when blocked)
+  std::int64_t base_step_ns = 0;   // real time: to know each step's deadline
 };
 
 // Destroy the DdsContext before the session: its entities' listener threads call into it.
@@ -78,7 +81,7 @@ class LockstepSession {
   class GrantListener;
   bool ended_locked() const { return !failure_.empty() || aborted_; }
   void on_grant(std::int64_t through, bool complete, bool abort, const std::string& reason,
-                std::uint32_t run_id);
+                std::uint32_t run_id, std::int64_t start_wall_ns);
   void after_change_locked();
   void report_locked(int state, const std::string& detail);
   void fail_locked(const std::string& message);
@@ -100,6 +103,10 @@ class LockstepSession {
   std::int64_t report_interval_ = 1;
   std::int64_t last_completed_ = -1;
   std::chrono::steady_clock::time_point last_activity_;
+  // Real time: how late each completed step was against the start of the next one.
+  std::int64_t start_wall_ns_ = 0;
+  std::vector<double> lateness_us_;
+  std::uint64_t late_steps_ = 0;
   std::unique_ptr<GrantListener> grant_listener_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* grant_reader_ = nullptr;

@@ -32,6 +32,7 @@ struct HostOptions {
   double stall_timeout_s = 10.0;
   // The run is recorded with batches: hand every published sample to the recorder.
   bool record_batches = false;
+  bool real_time = false;  // steps paced by the wall clock; missing samples skipped, counted
 };
 
 // Exit codes of participant processes (and of the clock).

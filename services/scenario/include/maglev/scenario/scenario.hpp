@@ -40,6 +40,7 @@ struct LockstepSettings {
   std::uint32_t window_steps = 64;
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
+  bool real_time = false;
   std::int64_t ready_timeout_ns() const;
   std::int64_t stall_timeout_ns() const;
 };
