@@ -105,7 +105,7 @@ TEST(SameTypeDefinition, AddedFieldEnumChangeAndKeyChange) {
   EXPECT_EQ(difference(replace_once(build_schema(), "      string reason;\n",
                                     "      string reason;\n      double extra;\n"),
                        "maglev::control::StepGrant"),
-            "maglev::control::StepGrant: 7 fields vs 6 (field 6 'extra' only in the first)");
+            "maglev::control::StepGrant: 9 fields vs 8 (field 8 'extra' only in the first)");
   EXPECT_EQ(difference(replace_once(build_schema(), "      RUNNING,\n", "      RUN,\n"),
                        "maglev::control::ParticipantStatus"),
             "maglev::control::ParticipantState: enumerator 2: 'RUN' vs 'RUNNING'");

@@ -34,17 +34,20 @@ const Bytes kStampBig = {
 const std::vector<Value> kStampValues = {std::uint64_t{7}, std::uint64_t{0x0102030405060708},
                                          std::int64_t{-100}};
 
-// StepGrant {run_id 3, through_step 10, final_step 99, complete true, abort false, "ok"}.
+// StepGrant {run_id 3, through_step 10, final_step 99, complete true, real_time false,
+// start_wall_ns 5, abort false, "ok"}.
 const Bytes kGrant = {
     0x00, 0x01, 0x00, 0x00,                          //
     0x03, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,  // 0: run_id, padding
     0x0a, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,  // 8: through_step
     0x63, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,  // 16: final_step
-    0x01, 0x00, 0x00, 0x00,                          // 24: complete, 25: abort, padding
-    0x03, 0x00, 0x00, 0x00, 'o',  'k',  0x00,        // 28: reason: length 3 with the NUL
+    0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,  // 24: complete, 25: real_time, padding
+    0x05, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00,  // 32: start_wall_ns
+    0x00, 0x00, 0x00, 0x00,                          // 40: abort, padding
+    0x03, 0x00, 0x00, 0x00, 'o',  'k',  0x00,        // 44: reason: length 3 with the NUL
 };
 constexpr std::size_t kGrantCompleteOffset = 4 + 24;
-constexpr std::size_t kGrantReasonNulOffset = 4 + 34;
+constexpr std::size_t kGrantReasonNulOffset = 4 + 50;
 
 // ParticipantStatus {"plant", 1, RUNNING, 41, 0xdeadbeef, 5, "", "{}"}.
 const Bytes kStatus = {
@@ -88,7 +91,7 @@ TEST_F(DecoderTest, StepStampLittleAndBigEndian) {
 TEST_F(DecoderTest, StepGrantWithBooleansAndString) {
   EXPECT_EQ(grant_.decode(kGrant),
             (std::vector<Value>{std::uint64_t{3}, std::int64_t{10}, std::int64_t{99}, true, false,
-                                std::string("ok")}));
+                                std::int64_t{5}, false, std::string("ok")}));
 }
 
 TEST_F(DecoderTest, ParticipantStatusWithStringsAndEnum) {
