@@ -138,12 +138,12 @@ TEST_F(DecoderTest, StringWithoutNulOrTooLong) {
   Bytes bytes = kGrant;
   bytes[kGrantReasonNulOffset] = 'x';
   EXPECT_EQ(decode_error(grant_, bytes),
-            "CDR offset 38: a string of length 3 is not NUL-terminated "
+            "CDR offset 54: a string of length 3 is not NUL-terminated "
             "(maglev::control::StepGrant column 'reason')");
   bytes = kGrant;
   bytes[kGrantReasonNulOffset - 6] = 100;  // the length
   EXPECT_EQ(decode_error(grant_, bytes),
-            "CDR offset 36: need 100 bytes for a string of 100 bytes, 3 left "
+            "CDR offset 52: need 100 bytes for a string of 100 bytes, 3 left "
             "(maglev::control::StepGrant column 'reason')");
 }
 
@@ -165,7 +165,7 @@ TEST_F(DecoderTest, UpToThreePaddingBytesAreAcceptedMoreAreAnError) {
   Bytes bytes = kGrant;
   bytes.resize(kGrant.size() + 4, 0);
   EXPECT_EQ(decode_error(grant_, bytes),
-            "CDR offset 39: 4 bytes after the last member of maglev::control::StepGrant (at "
+            "CDR offset 55: 4 bytes after the last member of maglev::control::StepGrant (at "
             "most 3 bytes of padding are expected)");
 }
 

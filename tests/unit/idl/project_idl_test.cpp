@@ -94,9 +94,9 @@ TEST(ProjectIdl, StepGrantMembers) {
     types.push_back(type_name(member.type));
   }
   EXPECT_EQ(names, (std::vector<std::string>{"run_id", "through_step", "final_step", "complete",
-                                             "abort", "reason"}));
+                                             "real_time", "start_wall_ns", "abort", "reason"}));
   EXPECT_EQ(types, (std::vector<std::string>{"unsigned long", "long long", "long long", "boolean",
-                                             "boolean", "string"}));
+                                             "boolean", "long long", "boolean", "string"}));
   EXPECT_FALSE(type.has_keys());
 }
 
