@@ -83,5 +83,23 @@ TEST(Maggy, WithoutItsDesignFileTheScenarioSaysHowToMakeOne) {
   EXPECT_NE(r.err.find("none.json"), std::string::npos) << r.err;
 }
 
+TEST(Maggy, ModelExplorerAndDesignReadTheScenario) {
+  const auto scenario = (source_dir() / "scenarios" / "maggy_hover.pbtxt").string();
+  const auto r = run_command({bin("maglev-model"), "equilibrium", "--scenario", scenario}, seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto equilibria = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(equilibria["equilibria"].empty()) << r.out;
+  EXPECT_NEAR(equilibria["equilibria"][0]["z_m"].get<double>(), 0.036502, 5e-6);
+  EXPECT_EQ(equilibria["config"]["fidelity"], "full");
+  // An explicit option overrides the scenario's.
+  const auto v4 = run_command({bin("maglev-model"), "equilibrium", "--scenario", scenario, "--params", "V4"},
+                              seconds(60));
+  ASSERT_EQ(v4.exit_code, 0) << v4.err;
+  EXPECT_NEAR(nlohmann::json::parse(v4.out)["equilibria"][0]["z_m"].get<double>(), 0.030120, 5e-6);
+  const auto lin = run_command({bin("maglev-model"), "linearize", "--scenario", scenario}, seconds(60));
+  ASSERT_EQ(lin.exit_code, 0) << lin.err;
+  EXPECT_NE(lin.out.find("eigenvalues"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace maglev::testing

@@ -29,6 +29,8 @@ const std::map<std::string, std::string> kOptions = {
     {"--fidelity", "seed|full"},
     {"--model", "fast|accurate"},
     {"--points", "N"},
+    {"--bias-current", "A"},
+    {"--inertia", "published|seed"},
     {"--sample-rate-hz", "HZ"},
     {"--delay-samples", "D"},
     {"--supply-v", "V"},
@@ -133,6 +135,21 @@ Request parse(std::span<const std::string> args) {
       throw CliError("option --model: expected fast|accurate, got '" + *v + "'");
   }
   if (const auto v = get("--points")) r.model.points = parse_int(*v, "--points", 4);
+  if (const auto v = get("--bias-current")) {
+    const char* end = v->data() + v->size();
+    double bias = 0.0;
+    const auto [ptr, ec] = std::from_chars(v->data(), end, bias);
+    if (ec != std::errc() || ptr != end || !std::isfinite(bias))
+      throw CliError("option --bias-current: expected a finite number, got '" + *v + "'");
+    r.model.bias_current_a = bias;
+  }
+  if (const auto v = get("--inertia")) {
+    if (*v == "seed")
+      r.params.magnet.inertia_kg_m2 =
+          maggy::seed_formula_inertia(r.params.magnet.mass_kg, r.params.magnet.radius_m);
+    else if (*v != "published")
+      throw CliError("option --inertia: expected published|seed, got '" + *v + "'");
+  }
   if (const auto v = get("--sample-rate-hz")) {
     r.design.sample_rate_hz = parse_double(*v, "--sample-rate-hz");
     if (!(r.design.sample_rate_hz > 0.0)) throw CliError("option --sample-rate-hz: must be > 0");

@@ -16,6 +16,7 @@
 
 #include "design_cli.hpp"
 #include "maglev/maggy_controller/design.hpp"
+#include "maglev/scenario/maggy_cli_args.hpp"
 #include "maglev/scenario/scenario.hpp"
 
 namespace {
@@ -41,19 +42,13 @@ std::vector<std::string> args_from_scenario(const std::string& path, const std::
   const auto& s = loaded.scenario;
   const auto* controller = find_kind(s, scenario::Participant::kMaggyController, controller_name);
   if (controller == nullptr) throw std::invalid_argument(path + " has no maggy_controller participant");
-  const auto* plant = find_kind(s, scenario::Participant::kMaggyPlant);
-  if (plant == nullptr) throw std::invalid_argument(path + " has no maggy_plant participant");
-  const auto& p = plant->maggy_plant();
+  const auto& p = scenario::only_maggy_plant(s, path);
   const auto& c = controller->maggy_controller();
-  std::vector<std::string> args = {
-      "--params", p.parameters() == scenario::MaggyPlant::V4 ? "V4" : "V2",
-      "--fidelity", p.fidelity() == scenario::MaggyPlant::SEED ? "seed" : "full",
-      "--model", p.model() == scenario::MaggyPlant::ACCURATE ? "accurate" : "fast",
-      "--points", std::to_string(p.points()),
-      "--sample-rate-hz",
-      fmt::format("{:.17g}", 1.0 / (controller->period_steps() * s.base_step_s())),
-      "--delay-samples", std::to_string(c.compute_delay_samples()),
-      "--out", c.design_file()};
+  std::vector<std::string> args = scenario::maggy_plant_cli_args(p);
+  args.insert(args.end(), {"--sample-rate-hz",
+                           fmt::format("{:.17g}", 1.0 / (controller->period_steps() * s.base_step_s())),
+                           "--delay-samples", std::to_string(c.compute_delay_samples()), "--out",
+                           c.design_file()});
   if (p.has_equilibrium_z_m()) args.insert(args.end(), {"--z", fmt::format("{:.17g}", p.equilibrium_z_m())});
   if (const auto* amplifier = find_kind(s, scenario::Participant::kHbridgeAmplifier))
     args.insert(args.end(), {"--supply-v", fmt::format("{:.17g}", amplifier->hbridge_amplifier().channel().supply_v())});
