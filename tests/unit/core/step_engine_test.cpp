@@ -159,3 +159,25 @@ TEST(StepEngine, AnOutputThatIsNotSetIsAnError) {
 
 }  // namespace
 }  // namespace maglev
+
+namespace maglev {
+namespace {
+
+TEST(StepEngine, RealTimeSkipsStepsWhoseSamplesNeverCame) {
+  Probe probe(true);
+  std::vector<std::uint64_t> steps;
+  StepEngineConfig config{1, 1, 20, {1}};
+  config.skip_missing_steps = true;
+  StepEngine engine(probe, config, [&](std::size_t, const StepContext& ctx, const Signal&) { steps.push_back(ctx.step); });
+  engine.grant_through(20);
+  engine.push_input(0, 0, reading(1));
+  engine.push_input(0, 1, reading(1));
+  engine.push_input(0, 4, reading(1));  // 2 and 3 lost on the line
+  engine.run();
+  EXPECT_EQ(steps, (std::vector<std::uint64_t>{0, 1, 4}));
+  EXPECT_EQ(engine.skipped_steps(), 2u);
+  EXPECT_EQ(engine.completed_step(), 4);
+}
+
+}  // namespace
+}  // namespace maglev
