@@ -225,6 +225,8 @@ nlohmann::json run_scenario(const std::string& text, const std::string& label, b
 
 std::string replace_field(std::string text, const std::string& field, const std::string& value) {
   const auto at = text.find(field + ":");
+  if (at == std::string::npos && field == "window_steps")
+    return text + "\nlockstep { window_steps: " + value + " }\n";
   if (at == std::string::npos) throw std::runtime_error("bench scenario has no " + field);
   const auto end = text.find_first_of("\n#", at);
   return text.replace(at, end - at, field + ": " + value + " ");
