@@ -11,6 +11,7 @@
 //    Causal hops per step: plant -> sensors -> controller -> amplifier -> plant = 4.
 // 3. The recorder's cost: the loop at the default window without and with the recorder.
 // 4. The same scenario fused (one process, no DDS): steps/s.
+#include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,18 +19,16 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <mutex>
-#include <numeric>
-#include <sstream>
-#include <thread>
-
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fmt/format.h>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+#include <thread>
 
 #include "maglev/launcher/child_process.hpp"
 #include "maglev/runtime/cli.hpp"
@@ -164,9 +163,9 @@ PingResult run_ping(std::uint32_t domain, std::size_t pings) {
       dds.create_writer(dds.topic(kPingTopic, sample_type()), runtime::kDataWriterProfile);
   const std::size_t warmup = std::max<std::size_t>(10, pings / 20);
   Pinger pinger(warmup, pings);
-  DataReader* reader = dds.create_reader(dds.topic(kPongTopic, sample_type()),
-                                         runtime::kDataReaderProfile, &pinger,
-                                         StatusMask::data_available());
+  DataReader* reader =
+      dds.create_reader(dds.topic(kPongTopic, sample_type()), runtime::kDataReaderProfile, &pinger,
+                        StatusMask::data_available());
   const bool matched = wait_matched(
       [&] {
         PublicationMatchedStatus pub;
@@ -189,7 +188,8 @@ PingResult run_ping(std::uint32_t domain, std::size_t pings) {
   result.count = rtts.size();
   result.median_rtt_us = percentile(rtts, 0.5);
   result.p99_rtt_us = percentile(rtts, 0.99);
-  result.mean_rtt_us = std::accumulate(rtts.begin(), rtts.end(), 0.0) / static_cast<double>(rtts.size());
+  result.mean_rtt_us =
+      std::accumulate(rtts.begin(), rtts.end(), 0.0) / static_cast<double>(rtts.size());
   return result;
 }
 
@@ -201,14 +201,25 @@ nlohmann::json run_scenario(const std::string& text, const std::string& label, b
   const auto summary = dir / fmt::format("maglev-bench-{}-{}.json", getpid(), label);
   std::ofstream(scenario) << text;
   std::vector<std::string> argv = {(runtime::executable_dir() / "maglev-run").string(),
-                                   scenario.string(), "--summary-json", summary.string(),
-                                   "--domain", std::to_string(domain)};
+                                   scenario.string(),
+                                   "--summary-json",
+                                   summary.string(),
+                                   "--domain",
+                                   std::to_string(domain)};
   if (fused) argv.push_back("--fused");
   argv.insert(argv.end(), extra.begin(), extra.end());
   launcher::ChildProcess run(label, argv);
   // The child's output is not needed; drain it so it never blocks on a full pipe.
-  std::thread drain_out([fd = run.stdout_fd()] { char b[4096]; while (read(fd, b, sizeof b) > 0) {} });
-  std::thread drain_err([fd = run.stderr_fd()] { char b[4096]; while (read(fd, b, sizeof b) > 0) {} });
+  std::thread drain_out([fd = run.stdout_fd()] {
+    char b[4096];
+    while (read(fd, b, sizeof b) > 0) {
+    }
+  });
+  std::thread drain_err([fd = run.stderr_fd()] {
+    char b[4096];
+    while (read(fd, b, sizeof b) > 0) {
+    }
+  });
   int status = 0;
   waitpid(run.pid(), &status, 0);
   run.set_exited(status);
@@ -237,7 +248,8 @@ std::string replace_field(std::string text, const std::string& field, const std:
 int main(int argc, char** argv) {
   try {
     const runtime::CommandLine args(
-        argc, argv, {"role", "domain", "echo-seconds", "pings", "duration", "windows", "json", "scenario"},
+        argc, argv,
+        {"role", "domain", "echo-seconds", "pings", "duration", "windows", "json", "scenario"},
         {"smoke", "no-recorder"});
     const auto domain = static_cast<std::uint32_t>(args.integer("domain").value_or(77));
     runtime::setup_logging("warn");
@@ -245,14 +257,15 @@ int main(int argc, char** argv) {
       return run_echo(domain, args.number("echo-seconds").value_or(60.0));
 
     const bool smoke = args.flag("smoke");
-    const auto pings = static_cast<std::size_t>(args.integer("pings").value_or(smoke ? 200 : 10000));
+    const auto pings =
+        static_cast<std::size_t>(args.integer("pings").value_or(smoke ? 200 : 10000));
     const double duration = args.number("duration").value_or(smoke ? 0.2 : 20.0);
     std::vector<int> windows;
     std::stringstream list(args.value("windows").value_or(smoke ? "16" : "16,1"));
     for (std::string item; std::getline(list, item, ',');) windows.push_back(std::stoi(item));
     const std::filesystem::path scenario_path =
-        args.value("scenario").value_or(std::string(MAGLEV_SOURCE_DIR) +
-                                        "/bench/scenarios/bogie_lockstep_1ms.pbtxt");
+        args.value("scenario")
+            .value_or(std::string(MAGLEV_SOURCE_DIR) + "/bench/scenarios/bogie_lockstep_1ms.pbtxt");
     std::ifstream scenario_in(scenario_path);
     if (!scenario_in) throw std::runtime_error("cannot read " + scenario_path.string());
     const std::string base_text((std::istreambuf_iterator<char>(scenario_in)), {});
@@ -262,16 +275,18 @@ int main(int argc, char** argv) {
                 std::thread::hardware_concurrency());
     const PingResult ping = run_ping(domain, pings);
     const double hop_us = ping.median_rtt_us / 2.0;
-    std::printf("DDS ping-pong, %zu round trips: median %.1f us, p99 %.1f us, mean %.1f us "
-                "-> one-way hop %.1f us\n",
-                ping.count, ping.median_rtt_us, ping.p99_rtt_us, ping.mean_rtt_us, hop_us);
+    std::printf(
+        "DDS ping-pong, %zu round trips: median %.1f us, p99 %.1f us, mean %.1f us "
+        "-> one-way hop %.1f us\n",
+        ping.count, ping.median_rtt_us, ping.p99_rtt_us, ping.mean_rtt_us, hop_us);
 
     nlohmann::json report = {{"machine_cores", std::thread::hardware_concurrency()},
-                             {"ping_pong", {{"round_trips", ping.count},
-                                            {"median_rtt_us", ping.median_rtt_us},
-                                            {"p99_rtt_us", ping.p99_rtt_us},
-                                            {"mean_rtt_us", ping.mean_rtt_us},
-                                            {"hop_us", hop_us}}},
+                             {"ping_pong",
+                              {{"round_trips", ping.count},
+                               {"median_rtt_us", ping.median_rtt_us},
+                               {"p99_rtt_us", ping.p99_rtt_us},
+                               {"mean_rtt_us", ping.mean_rtt_us},
+                               {"hop_us", hop_us}}},
                              {"causal_hops_per_step", kCausalHops}};
     const std::string timed = replace_field(base_text, "duration_s", fmt::format("{}", duration));
     for (const int window : windows) {
@@ -280,34 +295,42 @@ int main(int argc, char** argv) {
       const double steps_per_s = result["steps_per_s"].get<double>();
       const double step_us = 1e6 / steps_per_s;
       const double ratio = step_us / (kCausalHops * hop_us);
-      std::printf("lockstep loop, window %3d: %.0f steps/s, %.1f us/step = %.2f x (%d hops x %.1f us)"
-                  "   [digest %s]\n",
-                  window, steps_per_s, step_us, ratio, kCausalHops, hop_us,
-                  result["digest"].get<std::string>().c_str());
-      report["lockstep"].push_back({{"window_steps", window}, {"steps", result["steps"]},
-                                    {"steps_per_s", steps_per_s}, {"step_us", step_us},
-                                    {"ratio_to_hops", ratio}, {"digest", result["digest"]}});
+      std::printf(
+          "lockstep loop, window %3d: %.0f steps/s, %.1f us/step = %.2f x (%d hops x %.1f us)"
+          "   [digest %s]\n",
+          window, steps_per_s, step_us, ratio, kCausalHops, hop_us,
+          result["digest"].get<std::string>().c_str());
+      report["lockstep"].push_back({{"window_steps", window},
+                                    {"steps", result["steps"]},
+                                    {"steps_per_s", steps_per_s},
+                                    {"step_us", step_us},
+                                    {"ratio_to_hops", ratio},
+                                    {"digest", result["digest"]}});
     }
     // The recorder's cost: the default window with and without it, back to back.
     if (!args.flag("no-recorder")) {
-      const auto recording = std::filesystem::temp_directory_path() / fmt::format("maglev-bench-{}.mcap", getpid());
+      const auto recording =
+          std::filesystem::temp_directory_path() / fmt::format("maglev-bench-{}.mcap", getpid());
       const std::string text = replace_field(timed, "window_steps", "64");
       const auto without = run_scenario(text, "norec", false, domain + 3);
       const double a = without["steps_per_s"].get<double>();
       for (const std::string transport : {"BATCHED", "PER_TOPIC"}) {
-        const std::string recorded = text + "record { path: \"" + recording.string() + "\" transport: " +
-                                     transport + " }\n";
+        const std::string recorded =
+            text + "record { path: \"" + recording.string() + "\" transport: " + transport + " }\n";
         const auto with = run_scenario(recorded, "rec", false, domain + 4);
         const double b = with["steps_per_s"].get<double>();
         const auto bytes = std::filesystem::file_size(recording);
         const double messages = with["metrics"]["recording"]["messages"].get<double>();
-        std::printf("recorder (%s), window 64: %.0f steps/s without, %.0f with = %.1f %% slower; %.0f messages, "
-                    "%.1f bytes/message on disk (zstd)   [digests %s %s]\n",
-                    transport.c_str(), a, b, 100.0 * (a - b) / a, messages, static_cast<double>(bytes) / messages,
-                    without["digest"].get<std::string>().c_str(), with["digest"].get<std::string>().c_str());
-        report["recorder"][transport] = {{"window_steps", 64}, {"steps_per_s_without", a}, {"steps_per_s_with", b},
-                                         {"cost_pct", 100.0 * (a - b) / a}, {"messages", messages},
-                                         {"bytes", bytes}};
+        std::printf(
+            "recorder (%s), window 64: %.0f steps/s without, %.0f with = %.1f %% slower; %.0f "
+            "messages, "
+            "%.1f bytes/message on disk (zstd)   [digests %s %s]\n",
+            transport.c_str(), a, b, 100.0 * (a - b) / a, messages,
+            static_cast<double>(bytes) / messages, without["digest"].get<std::string>().c_str(),
+            with["digest"].get<std::string>().c_str());
+        report["recorder"][transport] = {{"window_steps", 64},    {"steps_per_s_without", a},
+                                         {"steps_per_s_with", b}, {"cost_pct", 100.0 * (a - b) / a},
+                                         {"messages", messages},  {"bytes", bytes}};
         std::filesystem::remove(recording);
       }
     }

@@ -35,7 +35,9 @@ std::uint64_t Random::next_u64() {
   return result;
 }
 
-double Random::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+double Random::uniform() {
+  return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
+}
 
 double Random::normal() {
   if (has_spare_) {

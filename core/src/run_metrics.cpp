@@ -100,12 +100,14 @@ void RunObserver::observe(std::int64_t time_ns, std::int64_t period_ns, const Si
   } else if (const auto* magnet = std::get_if<MagnetTruth>(&value)) {
     magnet_.t.push_back(static_cast<double>(time_ns) * 1e-9);
     for (std::size_t i = 0; i < 6; ++i) magnet_.pose[i].push_back(magnet->state[i]);
-    magnet_.peak_force_n = std::max(magnet_.peak_force_n, std::hypot(magnet->force_n[0], magnet->force_n[1],
-                                                                     magnet->force_n[2]));
+    magnet_.peak_force_n =
+        std::max(magnet_.peak_force_n,
+                 std::hypot(magnet->force_n[0], magnet->force_n[1], magnet->force_n[2]));
   } else if (const auto* solenoid = std::get_if<SolenoidCurrents>(&value)) {
     ++solenoids_.samples;
     for (std::size_t i = 0; i < kSolenoids; ++i) {
-      solenoids_.peak_current_a = std::max(solenoids_.peak_current_a, std::abs(solenoid->current_a[i]));
+      solenoids_.peak_current_a =
+          std::max(solenoids_.peak_current_a, std::abs(solenoid->current_a[i]));
       solenoids_.sum_sq_current += solenoid->current_a[i] * solenoid->current_a[i];
       solenoids_.limited += (solenoid->status[i] & coil_status::kCurrentLimited) ? 1 : 0;
     }
@@ -120,7 +122,8 @@ void RunObserver::observe(std::int64_t time_ns, std::int64_t period_ns, const Si
   } else if (const auto* pwm = std::get_if<PwmDuties>(&value)) {
     ++pwm_.samples;
     for (const std::int16_t duty : pwm->duty)
-      pwm_.peak_duty = std::max<std::int32_t>(pwm_.peak_duty, std::abs(static_cast<std::int32_t>(duty)));
+      pwm_.peak_duty =
+          std::max<std::int32_t>(pwm_.peak_duty, std::abs(static_cast<std::int32_t>(duty)));
     pwm_.clamped += (pwm->status & pwm_status::kClamped) ? 1 : 0;
     pwm_.safe_state += (pwm->status & pwm_status::kSafeState) ? 1 : 0;
   } else if (const auto* command = std::get_if<CoilVoltages>(&value)) {
@@ -189,7 +192,8 @@ nlohmann::json RunObserver::partial() const {
         {"samples", solenoids_.samples},
         {"energy_j", solenoids_.energy_j},
         {"peak_current_a", solenoids_.peak_current_a},
-        {"rms_current_a", std::sqrt(solenoids_.sum_sq_current / static_cast<double>(solenoids_.samples * kSolenoids))},
+        {"rms_current_a", std::sqrt(solenoids_.sum_sq_current /
+                                    static_cast<double>(solenoids_.samples * kSolenoids))},
         {"peak_power_w", solenoids_.peak_power_w},
         {"current_limited_samples", solenoids_.limited}};
   }
@@ -205,14 +209,13 @@ nlohmann::json RunObserver::partial() const {
                   {"safe_state_samples", pwm_.safe_state}};
   }
   if (coils_.samples > 0) {
-    out["coils"] = {
-        {"samples", coils_.samples},
-        {"energy_j", coils_.energy_j},
-        {"peak_current_a", coils_.peak_current_a},
-        {"rms_current_a",
-         std::sqrt(coils_.sum_sq_current / static_cast<double>(coils_.samples * kPoles))},
-        {"supply_saturated_samples", coils_.saturated},
-        {"current_limited_samples", coils_.limited}};
+    out["coils"] = {{"samples", coils_.samples},
+                    {"energy_j", coils_.energy_j},
+                    {"peak_current_a", coils_.peak_current_a},
+                    {"rms_current_a", std::sqrt(coils_.sum_sq_current /
+                                                static_cast<double>(coils_.samples * kPoles))},
+                    {"supply_saturated_samples", coils_.saturated},
+                    {"current_limited_samples", coils_.limited}};
   }
   if (gaps_.samples > 0) {
     out["gap_sensors"] = {{"samples", gaps_.samples},

@@ -38,7 +38,9 @@ void StepEngine::push_input(std::size_t input_index, std::uint64_t step, Signal 
   queue.samples.emplace_back(step, std::move(value));
 }
 
-void StepEngine::grant_through(std::int64_t step) { granted_ = std::max(granted_, step); }
+void StepEngine::grant_through(std::int64_t step) {
+  granted_ = std::max(granted_, step);
+}
 
 const Signal* StepEngine::input_at(std::size_t j, std::uint64_t k) {
   InputQueue& queue = inputs_[j];
@@ -85,9 +87,8 @@ std::size_t StepEngine::run() {
       component_.output(ctx, InputFrame(frame_), out);
       for (std::size_t i = 0; i < outputs_.size(); ++i) {
         if (written_[i] == 0)
-          throw std::logic_error("component did not set output '" +
-                                 component_.outputs()[i].topic + "' at step " +
-                                 std::to_string(k));
+          throw std::logic_error("component did not set output '" + component_.outputs()[i].topic +
+                                 "' at step " + std::to_string(k));
         publish_(i, ctx, outputs_[i]);
       }
       phase_ = Phase::kAdvance;
@@ -110,7 +111,8 @@ bool StepEngine::skip_to_available(std::uint64_t k) {
   for (std::size_t j = 0; j < inputs_.size(); ++j) {
     auto& queue = inputs_[j];
     const std::uint64_t wanted = (k / queue.producer_period) * queue.producer_period;
-    while (!queue.samples.empty() && queue.samples.front().first < wanted) queue.samples.pop_front();
+    while (!queue.samples.empty() && queue.samples.front().first < wanted)
+      queue.samples.pop_front();
     if (!queue.samples.empty() && queue.samples.front().first > wanted)
       resume = std::max(resume, queue.samples.front().first);
   }

@@ -2,5 +2,6 @@
 #include "maglev/participant/participant_main.hpp"
 
 int main(int argc, char** argv) {
-  return maglev::participant::participant_main(argc, argv, "maglev-plant", {"bogie_plant", "maggy_plant"});
+  return maglev::participant::participant_main(argc, argv, "maglev-plant",
+                                               {"bogie_plant", "maggy_plant"});
 }

@@ -9,15 +9,15 @@
 //
 // Exit codes: 0 fine (diff: equal), 1 diff found differences, 2 a bad or damaged file,
 // 4 bad usage.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "maglev/idl/decoder.hpp"
 #include "maglev/idl/error.hpp"
@@ -37,7 +37,9 @@ constexpr int kExitDifferent = 1;
 constexpr int kExitBadFile = 2;
 constexpr int kExitUsage = 4;
 
-void print(const std::string& text) { std::fputs(text.c_str(), stdout); }
+void print(const std::string& text) {
+  std::fputs(text.c_str(), stdout);
+}
 
 std::string human_bytes(std::uint64_t bytes) {
   if (bytes >= 10'000'000) return fmt::format("{:.1f} MB", static_cast<double>(bytes) / 1e6);
@@ -67,29 +69,36 @@ int info(const std::filesystem::path& file, bool as_json) {
   json topics = json::array();
   for (const auto& topic : recording.topics()) {
     messages += topic.message_count;
-    topics.push_back({{"topic", topic.topic}, {"type", topic.type_name}, {"producer", topic.producer},
-                      {"period_steps", topic.period_steps}, {"messages", topic.message_count}});
+    topics.push_back({{"topic", topic.topic},
+                      {"type", topic.type_name},
+                      {"producer", topic.producer},
+                      {"period_steps", topic.period_steps},
+                      {"messages", topic.message_count}});
   }
   const std::uint64_t start = scan.message_start_time.value_or(0);
   const std::uint64_t end = scan.message_end_time.value_or(0);
-  json out = {{"file", file.string()},
-              {"bytes", reader.file_size()},
-              {"complete", reader.has_summary()},
-              {"chunks", scan.chunk_count},
-              {"compression", compression},
-              {"compressed_bytes", compressed},
-              {"uncompressed_bytes", uncompressed},
-              {"messages", scan.message_count},
-              {"first_step", static_cast<std::uint64_t>(std::llround(static_cast<double>(start) * 1e-9 / base_step_s))},
-              {"last_step", static_cast<std::uint64_t>(std::llround(static_cast<double>(end) * 1e-9 / base_step_s))},
-              {"start_time_s", static_cast<double>(start) * 1e-9},
-              {"end_time_s", static_cast<double>(end) * 1e-9},
-              {"duration_s", static_cast<double>(end - start) * 1e-9},
-              {"topics", topics},
-              {"metadata", recording.run()}};
+  json out = {
+      {"file", file.string()},
+      {"bytes", reader.file_size()},
+      {"complete", reader.has_summary()},
+      {"chunks", scan.chunk_count},
+      {"compression", compression},
+      {"compressed_bytes", compressed},
+      {"uncompressed_bytes", uncompressed},
+      {"messages", scan.message_count},
+      {"first_step",
+       static_cast<std::uint64_t>(std::llround(static_cast<double>(start) * 1e-9 / base_step_s))},
+      {"last_step",
+       static_cast<std::uint64_t>(std::llround(static_cast<double>(end) * 1e-9 / base_step_s))},
+      {"start_time_s", static_cast<double>(start) * 1e-9},
+      {"end_time_s", static_cast<double>(end) * 1e-9},
+      {"duration_s", static_cast<double>(end - start) * 1e-9},
+      {"topics", topics},
+      {"metadata", recording.run()}};
   out["metadata"].erase("scenario");  // the full scenario text is long: `--json` keeps the rest
   if (const auto* end_record = recording.end()) out["end"] = *end_record;
-  if (scan.error) out["damage"] = {{"offset", scan.error->offset}, {"message", scan.error->message}};
+  if (scan.error)
+    out["damage"] = {{"offset", scan.error->offset}, {"message", scan.error->message}};
   if (as_json) {
     print(out.dump(2) + "\n");
     return reader.has_summary() ? 0 : kExitBadFile;
@@ -99,12 +108,14 @@ int info(const std::filesystem::path& file, bool as_json) {
                     recording.run_value("scenario_name"), recording.run_value("run_id"),
                     recording.run_value("seed"), recording.run_value("start_time"),
                     recording.run_value("software_version"), recording.run_value("host")));
-  print(fmt::format("steps       {}..{} of {} (base step {} s), {:.6f} s .. {:.6f} s, duration {:.6f} s\n",
-                    out["first_step"].get<std::uint64_t>(), out["last_step"].get<std::uint64_t>(),
-                    recording.total_steps(), base_step_s, out["start_time_s"].get<double>(),
-                    out["end_time_s"].get<double>(), out["duration_s"].get<double>()));
+  print(fmt::format(
+      "steps       {}..{} of {} (base step {} s), {:.6f} s .. {:.6f} s, duration {:.6f} s\n",
+      out["first_step"].get<std::uint64_t>(), out["last_step"].get<std::uint64_t>(),
+      recording.total_steps(), base_step_s, out["start_time_s"].get<double>(),
+      out["end_time_s"].get<double>(), out["duration_s"].get<double>()));
   std::string compressions;
-  for (const auto& [name, count] : compression) compressions += fmt::format("{}{} × {}", compressions.empty() ? "" : ", ", count, name);
+  for (const auto& [name, count] : compression)
+    compressions += fmt::format("{}{} × {}", compressions.empty() ? "" : ", ", count, name);
   print(fmt::format("chunks      {} ({}), {} compressed from {}\n", scan.chunk_count, compressions,
                     human_bytes(compressed), human_bytes(uncompressed)));
   print(fmt::format("messages    {}\n", scan.message_count));
@@ -116,11 +127,13 @@ int info(const std::filesystem::path& file, bool as_json) {
     print(fmt::format("ended       {}\n", reason == end_record->end() ? "?" : reason->second));
   }
   if (!reader.has_summary()) {
-    print(fmt::format("\nThis file has no summary: the recorder did not close it (it crashed or was killed).\n"
-                      "Readable: {} complete chunks, {} messages, up to byte {} of {}.\n",
-                      scan.chunk_count, scan.message_count, scan.valid_data_end, scan.file_size));
+    print(fmt::format(
+        "\nThis file has no summary: the recorder did not close it (it crashed or was killed).\n"
+        "Readable: {} complete chunks, {} messages, up to byte {} of {}.\n",
+        scan.chunk_count, scan.message_count, scan.valid_data_end, scan.file_size));
     if (scan.error) print(fmt::format("Damage: {}\n", scan.error->message));
-    print(fmt::format("Rebuild a fully indexed file with:  maglev-rec recover {} FIXED.mcap\n", file.string()));
+    print(fmt::format("Rebuild a fully indexed file with:  maglev-rec recover {} FIXED.mcap\n",
+                      file.string()));
     return kExitBadFile;
   }
   if (scan.error) {
@@ -130,7 +143,8 @@ int info(const std::filesystem::path& file, bool as_json) {
   return 0;
 }
 
-int export_topic(const std::filesystem::path& file, const std::string& topic, const std::string& csv) {
+int export_topic(const std::filesystem::path& file, const std::string& topic,
+                 const std::string& csv) {
   const auto recording = recording::Recording::open(file);
   std::ofstream out(csv);
   if (!out) throw std::runtime_error("cannot write " + csv);
@@ -145,7 +159,7 @@ int export_topic(const std::filesystem::path& file, const std::string& topic, co
 
 struct Series {
   std::string topic;
-  std::string field;   // column path, e.g. pole_gap_m[0]
+  std::string field;  // column path, e.g. pole_gap_m[0]
   std::string label;
   double scale = 1.0;  // SI -> display unit
 };
@@ -167,7 +181,8 @@ std::vector<Panel> default_panels(const recording::Recording& recording) {
   if (has("bogie/truth")) {
     constexpr double kMm = 1e3;
     constexpr double kMrad = 1e3;
-    panels.push_back({"Disturbances", "force [N], torque [N·m]",
+    panels.push_back({"Disturbances",
+                      "force [N], torque [N·m]",
                       {{"bogie/truth", "disturbance.force_z_n", "fz [N]", 1.0},
                        {"bogie/truth", "disturbance.torque_alpha_nm", "τα [N·m]", 1.0},
                        {"bogie/truth", "disturbance.torque_beta_nm", "τβ [N·m]", 1.0},
@@ -176,36 +191,46 @@ std::vector<Panel> default_panels(const recording::Recording& recording) {
                        {"bogie/truth", "disturbance.pole_load_n[2]", "load pole 3 [N]", 1.0},
                        {"bogie/truth", "disturbance.pole_load_n[3]", "load pole 4 [N]", 1.0}}});
     panels.push_back({"Vertical gap z", "z [mm]", {{"bogie/truth", "z_m", "z (true)", kMm}}});
-    panels.push_back({"Attitude", "angle [mrad]",
-                      {{"bogie/truth", "alpha_rad", "α pitch", kMrad}, {"bogie/truth", "beta_rad", "β roll", kMrad}}});
+    panels.push_back({"Attitude",
+                      "angle [mrad]",
+                      {{"bogie/truth", "alpha_rad", "α pitch", kMrad},
+                       {"bogie/truth", "beta_rad", "β roll", kMrad}}});
     Panel gaps{"Pole gaps", "gap [mm]", {}};
     for (int i = 0; i < 4; ++i)
-      gaps.series.push_back({"bogie/truth", fmt::format("pole_gap_m[{}]", i), fmt::format("pole {} (true)", i + 1), kMm});
+      gaps.series.push_back({"bogie/truth", fmt::format("pole_gap_m[{}]", i),
+                             fmt::format("pole {} (true)", i + 1), kMm});
     if (has("bogie/gaps"))
       for (int i = 0; i < 4; ++i)
-        gaps.series.push_back({"bogie/gaps", fmt::format("gap_m[{}]", i), fmt::format("pole {} (measured)", i + 1), kMm});
+        gaps.series.push_back({"bogie/gaps", fmt::format("gap_m[{}]", i),
+                               fmt::format("pole {} (measured)", i + 1), kMm});
     panels.push_back(gaps);
   }
   if (has("bogie/coil_current")) {
     Panel coils{"Coil currents", "current [A]", {}};
     for (int i = 0; i < 4; ++i)
-      coils.series.push_back({"bogie/coil_current", fmt::format("current_a[{}]", i), fmt::format("coil {}", i + 1), 1.0});
+      coils.series.push_back({"bogie/coil_current", fmt::format("current_a[{}]", i),
+                              fmt::format("coil {}", i + 1), 1.0});
     panels.push_back(coils);
   }
   if (has("bogie/coil_command")) {
     Panel commands{"Coil voltage commands", "voltage [V]", {}};
     for (int i = 0; i < 4; ++i)
-      commands.series.push_back({"bogie/coil_command", fmt::format("voltage_v[{}]", i), fmt::format("coil {}", i + 1), 1.0});
+      commands.series.push_back({"bogie/coil_command", fmt::format("voltage_v[{}]", i),
+                                 fmt::format("coil {}", i + 1), 1.0});
     panels.push_back(commands);
   }
   if (has("maggy/truth")) {
     constexpr double kMm = 1e3;
     constexpr double kDeg = 180.0 / std::numbers::pi;
-    panels.push_back({"Magnet position (lateral)", "position [mm]",
-                      {{"maggy/truth", "position_m[0]", "x", kMm}, {"maggy/truth", "position_m[1]", "y", kMm}}});
+    panels.push_back(
+        {"Magnet position (lateral)",
+         "position [mm]",
+         {{"maggy/truth", "position_m[0]", "x", kMm}, {"maggy/truth", "position_m[1]", "y", kMm}}});
     panels.push_back({"Magnet height", "z [mm]", {{"maggy/truth", "position_m[2]", "z", kMm}}});
-    panels.push_back({"Magnet attitude", "angle [deg]",
-                      {{"maggy/truth", "euler_rad[0]", "roll ψ", kDeg}, {"maggy/truth", "euler_rad[1]", "pitch θ", kDeg}}});
+    panels.push_back({"Magnet attitude",
+                      "angle [deg]",
+                      {{"maggy/truth", "euler_rad[0]", "roll ψ", kDeg},
+                       {"maggy/truth", "euler_rad[1]", "pitch θ", kDeg}}});
   }
   if (has("maggy/field")) {
     Panel field{"Field readings", "field [mT]", {}};
@@ -219,13 +244,15 @@ std::vector<Panel> default_panels(const recording::Recording& recording) {
   if (has("maggy/solenoid_current")) {
     Panel currents{"Solenoid currents", "current [A]", {}};
     for (int i = 0; i < 4; ++i)
-      currents.series.push_back({"maggy/solenoid_current", fmt::format("current_a[{}]", i), fmt::format("solenoid {}", i + 1), 1.0});
+      currents.series.push_back({"maggy/solenoid_current", fmt::format("current_a[{}]", i),
+                                 fmt::format("solenoid {}", i + 1), 1.0});
     panels.push_back(currents);
   }
   if (has("maggy/pwm_command")) {
     Panel duties{"PWM commands", "duty [of ±4096]", {}};
     for (int i = 0; i < 4; ++i)
-      duties.series.push_back({"maggy/pwm_command", fmt::format("duty[{}]", i), fmt::format("solenoid {}", i + 1), 1.0});
+      duties.series.push_back({"maggy/pwm_command", fmt::format("duty[{}]", i),
+                               fmt::format("solenoid {}", i + 1), 1.0});
     panels.push_back(duties);
   }
   if (panels.empty())
@@ -235,12 +262,13 @@ std::vector<Panel> default_panels(const recording::Recording& recording) {
 
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "\"";
-  for (const char c : text) out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  for (const char c : text)
+    out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
   return out + "\"";
 }
 
-int plot(const std::filesystem::path& file, const std::string& png, const std::vector<std::string>& topics,
-         const std::vector<std::string>& fields) {
+int plot(const std::filesystem::path& file, const std::string& png,
+         const std::vector<std::string>& topics, const std::vector<std::string>& fields) {
   const auto recording = recording::Recording::open(file);
   std::vector<Panel> panels;
   if (topics.empty() && fields.empty()) {
@@ -254,7 +282,8 @@ int plot(const std::filesystem::path& file, const std::string& png, const std::v
       const std::string& topic = topics.size() == 1 ? topics[0] : topics[i];
       recording.topic(topic);  // exists?
       const std::string unit = recording::unit_of(fields[i]);
-      panel.series.push_back({topic, fields[i], fields[i] + (unit.empty() ? "" : " [" + unit + "]"), 1.0});
+      panel.series.push_back(
+          {topic, fields[i], fields[i] + (unit.empty() ? "" : " [" + unit + "]"), 1.0});
       if (panel.ylabel.empty() && !unit.empty()) panel.ylabel = unit;
     }
     panels.push_back(panel);
@@ -266,9 +295,11 @@ int plot(const std::filesystem::path& file, const std::string& png, const std::v
   for (const auto& panel : panels)
     for (const auto& s : panel.series) {
       auto& columns = columns_of_topic[s.topic];
-      if (std::find(columns.begin(), columns.end(), s.field) == columns.end()) columns.push_back(s.field);
+      if (std::find(columns.begin(), columns.end(), s.field) == columns.end())
+        columns.push_back(s.field);
     }
-  std::map<std::string, std::map<std::string, std::size_t>> column_index;  // topic -> field -> gnuplot column
+  std::map<std::string, std::map<std::string, std::size_t>>
+      column_index;  // topic -> field -> gnuplot column
   for (const auto& [topic_name, columns] : columns_of_topic) {
     const auto& topic = recording.topic(topic_name);
     const auto library = idl::TypeLibrary::parse(topic.schema_text, topic.type_name);
@@ -276,8 +307,10 @@ int plot(const std::filesystem::path& file, const std::string& png, const std::v
     std::vector<std::size_t> picks;
     for (const auto& field : columns) {
       const auto& all = decoder.columns();
-      const auto found = std::find_if(all.begin(), all.end(), [&](const idl::Column& c) { return c.path == field; });
-      if (found == all.end()) throw std::runtime_error("topic " + topic_name + " has no field " + field);
+      const auto found = std::find_if(all.begin(), all.end(),
+                                      [&](const idl::Column& c) { return c.path == field; });
+      if (found == all.end())
+        throw std::runtime_error("topic " + topic_name + " has no field " + field);
       picks.push_back(static_cast<std::size_t>(found - all.begin()));
       column_index[topic_name][field] = picks.size() + 1;
     }
@@ -288,7 +321,8 @@ int plot(const std::filesystem::path& file, const std::string& png, const std::v
       if (&t != &topic) return;
       decoder.decode(message.data, values);
       data << static_cast<double>(message.log_time) * 1e-9;
-      for (const std::size_t pick : picks) data << ' ' << idl::format_value(values[pick], decoder.columns()[pick].kind);
+      for (const std::size_t pick : picks)
+        data << ' ' << idl::format_value(values[pick], decoder.columns()[pick].kind);
       data << '\n';
     });
   }
@@ -297,17 +331,20 @@ int plot(const std::filesystem::path& file, const std::string& png, const std::v
   script << "set terminal pngcairo noenhanced size 1200," << height << " font 'DejaVu Sans,10'\n"
          << "set output " << gnuplot_quote(png) << "\n"
          << "set multiplot layout " << panels.size() << ",1 title "
-         << gnuplot_quote(recording.run_value("scenario_name") + " — " + file.filename().string()) << "\n"
+         << gnuplot_quote(recording.run_value("scenario_name") + " — " + file.filename().string())
+         << "\n"
          << "set grid\nset key outside right top\nset xlabel 'time [s]'\n"
          << "set offsets 0, 0, graph 0.05, graph 0.05\n";
   for (const auto& panel : panels) {
-    script << "set title " << gnuplot_quote(panel.title) << "\nset ylabel " << gnuplot_quote(panel.ylabel) << "\nplot ";
+    script << "set title " << gnuplot_quote(panel.title) << "\nset ylabel "
+           << gnuplot_quote(panel.ylabel) << "\nplot ";
     for (std::size_t i = 0; i < panel.series.size(); ++i) {
       const auto& s = panel.series[i];
       const auto& topic = recording.topic(s.topic);
-      script << (i ? ", " : "") << gnuplot_quote((dir / (std::to_string(topic.channel_id) + ".dat")).string())
-             << " using 1:($" << column_index[s.topic][s.field] << "*" << s.scale << ") with lines title "
-             << gnuplot_quote(s.label);
+      script << (i ? ", " : "")
+             << gnuplot_quote((dir / (std::to_string(topic.channel_id) + ".dat")).string())
+             << " using 1:($" << column_index[s.topic][s.field] << "*" << s.scale
+             << ") with lines title " << gnuplot_quote(s.label);
     }
     script << "\n";
   }
@@ -332,42 +369,53 @@ int plot(const std::filesystem::path& file, const std::string& png, const std::v
 int summary(const std::filesystem::path& file, bool as_json) {
   const auto recording = recording::Recording::open(file);
   const json result = recording::summary_from_recording(recording);
-  if (as_json) print(result.dump(2) + "\n");
-  else print(launcher::format_summary(result));
+  if (as_json)
+    print(result.dump(2) + "\n");
+  else
+    print(launcher::format_summary(result));
   return 0;
 }
 
-int diff(const std::filesystem::path& a, const std::filesystem::path& b, const std::vector<std::string>& topics,
-         double tolerance, bool as_json) {
+int diff(const std::filesystem::path& a, const std::filesystem::path& b,
+         const std::vector<std::string>& topics, double tolerance, bool as_json) {
   const auto ra = recording::Recording::open(a);
   const auto rb = recording::Recording::open(b);
   const auto report = recording::diff(ra, rb, topics, tolerance);
   if (as_json) {
-    json out = {{"equal", report.equal()}, {"tolerance", tolerance}, {"problems", report.problems}, {"topics", json::array()}};
+    json out = {{"equal", report.equal()},
+                {"tolerance", tolerance},
+                {"problems", report.problems},
+                {"topics", json::array()}};
     for (const auto& t : report.topics) {
       json fields = json::array();
       for (const auto& f : t.fields)
-        fields.push_back({{"field", f.field}, {"max_abs_difference", f.max_abs_difference},
+        fields.push_back({{"field", f.field},
+                          {"max_abs_difference", f.max_abs_difference},
                           {"first_step", f.first_step ? json(*f.first_step) : json(nullptr)}});
-      out["topics"].push_back({{"topic", t.topic}, {"samples_compared", t.samples_compared},
-                               {"only_in_a", t.only_in_a}, {"only_in_b", t.only_in_b},
+      out["topics"].push_back({{"topic", t.topic},
+                               {"samples_compared", t.samples_compared},
+                               {"only_in_a", t.only_in_a},
+                               {"only_in_b", t.only_in_b},
                                {"first_step", t.first_step ? json(*t.first_step) : json(nullptr)},
-                               {"equal", t.equal()}, {"fields", fields}});
+                               {"equal", t.equal()},
+                               {"fields", fields}});
     }
     print(out.dump(2) + "\n");
   } else {
     for (const auto& problem : report.problems) print("! " + problem + "\n");
     for (const auto& t : report.topics) {
-      print(fmt::format("{}: {} samples compared{}{} — {}\n", t.topic, t.samples_compared,
-                        t.only_in_a ? fmt::format(", {} only in A", t.only_in_a) : "",
-                        t.only_in_b ? fmt::format(", {} only in B", t.only_in_b) : "",
-                        t.equal() ? "equal" : fmt::format("differ from step {}", t.first_step.value_or(0))));
+      print(fmt::format(
+          "{}: {} samples compared{}{} — {}\n", t.topic, t.samples_compared,
+          t.only_in_a ? fmt::format(", {} only in A", t.only_in_a) : "",
+          t.only_in_b ? fmt::format(", {} only in B", t.only_in_b) : "",
+          t.equal() ? "equal" : fmt::format("differ from step {}", t.first_step.value_or(0))));
       for (const auto& f : t.fields)
         if (f.first_step || f.max_abs_difference > 0)
           print(fmt::format("    {:<32} max |Δ| {:.6g}{}\n", f.field, f.max_abs_difference,
                             f.first_step ? fmt::format(", first at step {}", *f.first_step) : ""));
     }
-    print(report.equal() ? fmt::format("equal (tolerance {})\n", tolerance) : std::string("different\n"));
+    print(report.equal() ? fmt::format("equal (tolerance {})\n", tolerance)
+                         : std::string("different\n"));
   }
   return report.equal() ? 0 : kExitDifferent;
 }
@@ -377,17 +425,21 @@ int recover(const std::filesystem::path& in, const std::filesystem::path& out) {
   const auto recovered = recording::Recording::open(out);
   const std::int64_t total = recovered.total_steps();
   const std::int64_t base = recovered.base_step_ns();
-  const std::int64_t last_step = report.last_log_time ? static_cast<std::int64_t>(*report.last_log_time) / base : -1;
+  const std::int64_t last_step =
+      report.last_log_time ? static_cast<std::int64_t>(*report.last_log_time) / base : -1;
   // Messages the run would have had, from each topic's period.
   std::uint64_t expected = 0;
   for (const auto& topic : recovered.topics())
     expected += static_cast<std::uint64_t>((total + topic.period_steps - 1) / topic.period_steps);
-  print(fmt::format("recovered {} chunks, {} messages, steps 0..{} of {} into {}\n", report.chunks_recovered,
-                    report.messages_recovered, last_step, total, out.string()));
+  print(fmt::format("recovered {} chunks, {} messages, steps 0..{} of {} into {}\n",
+                    report.chunks_recovered, report.messages_recovered, last_step, total,
+                    out.string()));
   if (report.damage) print(fmt::format("damage: {}\n", report.damage->message));
   print(fmt::format("lost: {} bytes, {} steps ({}..{}), {} messages of the {} the run would have\n",
-                    report.bytes_discarded, std::max<std::int64_t>(0, total - 1 - last_step), last_step + 1,
-                    total - 1, expected > report.messages_recovered ? expected - report.messages_recovered : 0, expected));
+                    report.bytes_discarded, std::max<std::int64_t>(0, total - 1 - last_step),
+                    last_step + 1, total - 1,
+                    expected > report.messages_recovered ? expected - report.messages_recovered : 0,
+                    expected));
   return 0;
 }
 
@@ -396,19 +448,21 @@ int run(int argc, char** argv) {
                                   {"json", "help"}, {"topic", "field"});
   const auto& words = args.positional();
   if (args.flag("help") || words.empty()) {
-    std::fputs("usage: maglev-rec info FILE [--json]\n"
-               "       maglev-rec export FILE --topic T --csv OUT\n"
-               "       maglev-rec plot FILE --out PNG [--topic T --field F]...\n"
-               "       maglev-rec summary FILE [--json]\n"
-               "       maglev-rec diff A B [--topic T]... [--tolerance X] [--json]\n"
-               "       maglev-rec recover IN OUT\n",
-               args.flag("help") ? stdout : stderr);
+    std::fputs(
+        "usage: maglev-rec info FILE [--json]\n"
+        "       maglev-rec export FILE --topic T --csv OUT\n"
+        "       maglev-rec plot FILE --out PNG [--topic T --field F]...\n"
+        "       maglev-rec summary FILE [--json]\n"
+        "       maglev-rec diff A B [--topic T]... [--tolerance X] [--json]\n"
+        "       maglev-rec recover IN OUT\n",
+        args.flag("help") ? stdout : stderr);
     return args.flag("help") ? 0 : kExitUsage;
   }
   const std::string& command = words[0];
   const auto need = [&](std::size_t n) {
     if (words.size() != n + 1)
-      throw runtime::UsageError(command + " takes " + std::to_string(n) + " file argument" + (n > 1 ? "s" : ""));
+      throw runtime::UsageError(command + " takes " + std::to_string(n) + " file argument" +
+                                (n > 1 ? "s" : ""));
   };
   if (command == "info") {
     need(1);
@@ -430,13 +484,15 @@ int run(int argc, char** argv) {
   }
   if (command == "diff") {
     need(2);
-    return diff(words[1], words[2], args.values("topic"), args.number("tolerance").value_or(0.0), args.flag("json"));
+    return diff(words[1], words[2], args.values("topic"), args.number("tolerance").value_or(0.0),
+                args.flag("json"));
   }
   if (command == "recover") {
     need(2);
     return recover(words[1], words[2]);
   }
-  throw runtime::UsageError("unknown command '" + command + "' (info, export, plot, summary, diff, recover)");
+  throw runtime::UsageError("unknown command '" + command +
+                            "' (info, export, plot, summary, diff, recover)");
 }
 
 }  // namespace

@@ -8,14 +8,13 @@
 // is in the writer, so nothing is dropped at any speed. It closes the file cleanly however the
 // run ends (complete, aborted, interrupted); after a SIGKILL every chunk written before it is
 // readable and `maglev-rec recover` rebuilds the index.
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <nlohmann/json.hpp>
-
-#include <map>
-#include <set>
+#include <spdlog/spdlog.h>
 
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
-#include <spdlog/spdlog.h>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 
 #include "maglev/launcher/recording_setup.hpp"
 #include "maglev/participant/guarded_main.hpp"
@@ -49,21 +48,24 @@ class RecorderTask final : public runtime::LockstepTask {
     for (std::size_t t = 0; t < info_.topics.size(); ++t) topic_index_[info_.topics[t].topic] = t;
     if (settings.record->batched) {
       // Every producer hands over what it published, one message per half window.
-      readers_.emplace_back(scenario::kRecordBatchTopic,
-                            dds_->create_reader(dds_->topic(scenario::kRecordBatchTopic,
-                                                            TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
-                                                runtime::kDataReaderProfile, &batch_listener_,
-                                                StatusMask::data_available()));
+      readers_.emplace_back(
+          scenario::kRecordBatchTopic,
+          dds_->create_reader(
+              dds_->topic(
+                  scenario::kRecordBatchTopic,
+                  TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
+              runtime::kDataReaderProfile, &batch_listener_, StatusMask::data_available()));
       for (const auto& participant : plan.participants)
         if (!participant.outputs.empty()) producers_.insert(participant.name);
     } else {
       for (std::size_t t = 0; t < info_.topics.size(); ++t) {
         listeners_.push_back(std::make_unique<Listener>(*this, t));
         const auto& topic = info_.topics[t];
-        readers_.emplace_back(topic.topic,
-                              dds_->create_reader(dds_->topic(topic.topic, runtime::raw_type_support(topic.type_name)),
-                                                  runtime::kDataReaderProfile, listeners_.back().get(),
-                                                  StatusMask::data_available()));
+        readers_.emplace_back(
+            topic.topic, dds_->create_reader(
+                             dds_->topic(topic.topic, runtime::raw_type_support(topic.type_name)),
+                             runtime::kDataReaderProfile, listeners_.back().get(),
+                             StatusMask::data_available()));
       }
     }
     const auto lockstep = scenario::effective_lockstep(loaded.scenario);
@@ -97,17 +99,20 @@ class RecorderTask final : public runtime::LockstepTask {
     return "samples of step " + std::to_string(order_.complete_through() + 1);
   }
   std::string summary_json() const override {
-    return nlohmann::json{{"recording", {{"path", writer_.path().string()},
-                                         {"messages", writer_.messages()},
-                                         {"missed", order_.missed()},
-                                         {"bytes", writer_.bytes_written()}}}}
+    return nlohmann::json{{"recording",
+                           {{"path", writer_.path().string()},
+                            {"messages", writer_.messages()},
+                            {"missed", order_.missed()},
+                            {"bytes", writer_.bytes_written()}}}}
         .dump();
   }
   void on_end(runtime::RunEnd how, const std::string& why) override {
     const std::string reason = how == runtime::RunEnd::kComplete ? "complete" : why;
     writer_.close(reason, order_.complete_through());
-    spdlog::info("recorded {} messages to {} ({}){}", writer_.messages(), writer_.path().string(), reason,
-                 order_.missed() > 0 ? "; MISSED " + std::to_string(order_.missed()) + " samples" : std::string());
+    spdlog::info("recorded {} messages to {} ({}){}", writer_.messages(), writer_.path().string(),
+                 reason,
+                 order_.missed() > 0 ? "; MISSED " + std::to_string(order_.missed()) + " samples"
+                                     : std::string());
   }
 
  private:
@@ -145,21 +150,25 @@ class RecorderTask final : public runtime::LockstepTask {
     session_->update([&] {
       if (batch.run_id() != run_id_)
         throw std::runtime_error("sample batch from " + batch.participant() + " carries run id " +
-                                 std::to_string(batch.run_id()) + ", expected " + std::to_string(run_id_));
+                                 std::to_string(batch.run_id()) + ", expected " +
+                                 std::to_string(run_id_));
       for (auto& sample : batch.samples()) {
         const auto topic = topic_index_.find(sample.topic());
         if (topic == topic_index_.end())
           throw std::runtime_error(batch.participant() + " published on topic " + sample.topic() +
                                    ", which the scenario does not record");
-        order_.push(topic->second, sample.step(), sample.sim_time_ns(), std::move(sample.cdr()), received);
+        order_.push(topic->second, sample.step(), sample.sim_time_ns(), std::move(sample.cdr()),
+                    received);
       }
       write_complete_steps();
     });
   }
 
   void write_complete_steps() {
-    order_.drain([&](std::size_t t, std::uint64_t step, std::int64_t time_ns, std::span<const std::uint8_t> cdr,
-                     std::uint64_t publish_ns) { writer_.write(t, step, time_ns, cdr, publish_ns); });
+    order_.drain([&](std::size_t t, std::uint64_t step, std::int64_t time_ns,
+                     std::span<const std::uint8_t> cdr, std::uint64_t publish_ns) {
+      writer_.write(t, step, time_ns, cdr, publish_ns);
+    });
     writer_.flush_if_due();
   }
 
@@ -174,7 +183,8 @@ class RecorderTask final : public runtime::LockstepTask {
       const runtime::Stamp stamp = runtime::read_stamp(bytes);
       if (stamp.run_id != run_id_)
         throw std::runtime_error("topic " + info_.topics[topic].topic + " carries run id " +
-                                 std::to_string(stamp.run_id) + ", expected " + std::to_string(run_id_));
+                                 std::to_string(stamp.run_id) + ", expected " +
+                                 std::to_string(run_id_));
       order_.push(topic, stamp.step, stamp.sim_time_ns, std::move(bytes), received);
       write_complete_steps();
     });
@@ -205,7 +215,8 @@ int main(int argc, char** argv) {
     const auto loaded = scenario::load_scenario(args.required("scenario"));
     const auto settings = participant::run_settings(args, loaded.scenario);
     if (!settings.record)
-      throw runtime::UsageError("nothing to record: give --record FILE or a `record` block in the scenario");
+      throw runtime::UsageError(
+          "nothing to record: give --record FILE or a `record` block in the scenario");
     const auto plan = participant::effective_plan(loaded, settings);
     RecorderTask recorder(loaded, plan, settings);
     return recorder.run();

@@ -8,13 +8,13 @@
 //                 [--domain N] [--run-id N] [--qos FILE]
 //
 // A recording whose types differ from this build's is refused, naming the type.
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cmath>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <sstream>
 #include <thread>
-
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
-#include <spdlog/spdlog.h>
 
 #include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/participant_main.hpp"
@@ -48,40 +48,51 @@ int paced_replay(const runtime::CommandLine& args) {
   const auto base_ns = static_cast<std::uint64_t>(recording.base_step_ns());
   std::uint64_t from_ns = 0;
   std::uint64_t to_ns = ~0ULL;
-  if (const auto step = args.integer("from-step")) from_ns = static_cast<std::uint64_t>(*step) * base_ns;
-  if (const auto step = args.integer("to-step")) to_ns = static_cast<std::uint64_t>(*step) * base_ns;
-  if (const auto t = args.number("from-time")) from_ns = static_cast<std::uint64_t>(std::llround(*t * 1e9));
-  if (const auto t = args.number("to-time")) to_ns = static_cast<std::uint64_t>(std::llround(*t * 1e9));
+  if (const auto step = args.integer("from-step"))
+    from_ns = static_cast<std::uint64_t>(*step) * base_ns;
+  if (const auto step = args.integer("to-step"))
+    to_ns = static_cast<std::uint64_t>(*step) * base_ns;
+  if (const auto t = args.number("from-time"))
+    from_ns = static_cast<std::uint64_t>(std::llround(*t * 1e9));
+  if (const auto t = args.number("to-time"))
+    to_ns = static_cast<std::uint64_t>(std::llround(*t * 1e9));
   const auto only = split_list(args.value("topics").value_or(""));
   const auto exclude = split_list(args.value("exclude").value_or(""));
   for (const auto& name : only) recording.topic(name);  // must exist
   for (const auto& name : exclude) recording.topic(name);
 
-  const auto domain = static_cast<std::uint32_t>(args.integer("domain").value_or(std::stoll(recording.run_value("domain_id"))));
-  const auto run_id = static_cast<std::uint32_t>(args.integer("run-id").value_or(recording.run_id()));
+  const auto domain = static_cast<std::uint32_t>(
+      args.integer("domain").value_or(std::stoll(recording.run_value("domain_id"))));
+  const auto run_id =
+      static_cast<std::uint32_t>(args.integer("run-id").value_or(recording.run_id()));
   runtime::DdsContext dds("replay", domain, run_id,
                           args.value("qos").value_or(runtime::default_qos_file().string()));
   std::map<std::uint16_t, eprosima::fastdds::dds::DataWriter*> writers;
   for (const auto& topic : recording.topics()) {
-    const bool chosen = (only.empty() || std::find(only.begin(), only.end(), topic.topic) != only.end()) &&
-                        std::find(exclude.begin(), exclude.end(), topic.topic) == exclude.end();
+    const bool chosen =
+        (only.empty() || std::find(only.begin(), only.end(), topic.topic) != only.end()) &&
+        std::find(exclude.begin(), exclude.end(), topic.topic) == exclude.end();
     if (!chosen) continue;
-    writers[topic.channel_id] = dds.create_writer(dds.topic(topic.topic, runtime::raw_type_support(topic.type_name)),
-                                                  runtime::kDataWriterProfile);
+    writers[topic.channel_id] =
+        dds.create_writer(dds.topic(topic.topic, runtime::raw_type_support(topic.type_name)),
+                          runtime::kDataWriterProfile);
   }
-  if (writers.empty()) throw runtime::UsageError("no topic left to replay after --topics/--exclude");
+  if (writers.empty())
+    throw runtime::UsageError("no topic left to replay after --topics/--exclude");
   // Give subscribers a moment to match, so the first samples are not sent to nobody.
   const double wait_s = args.number("wait-readers").value_or(2.0);
   const auto wait_start = SteadyClock::now();
   for (const auto& [channel, writer] : writers) {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
     while (writer->get_publication_matched_status(status), status.current_count < 1) {
-      if (std::chrono::duration<double>(SteadyClock::now() - wait_start).count() > wait_s || runtime::stop_requested()) break;
+      if (std::chrono::duration<double>(SteadyClock::now() - wait_start).count() > wait_s ||
+          runtime::stop_requested())
+        break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
-  spdlog::info("replaying {} topics of {} at {}x{}", writers.size(), recording.path().string(), rate,
-               args.flag("loop") ? ", looping" : "");
+  spdlog::info("replaying {} topics of {} at {}x{}", writers.size(), recording.path().string(),
+               rate, args.flag("loop") ? ", looping" : "");
   runtime::RawSample sample;
   std::uint64_t published = 0;
   std::uint64_t late = 0;
@@ -90,22 +101,25 @@ int paced_replay(const runtime::CommandLine& args) {
     const auto start = SteadyClock::now();
     std::optional<std::uint64_t> first_ns;
     bool interrupted = false;
-    recording.for_each([&](const recording::RecordedTopic& topic, const mcap::MessageView& message) {
+    recording.for_each([&](const recording::RecordedTopic& topic,
+                           const mcap::MessageView& message) {
       if (interrupted || message.log_time < from_ns || message.log_time > to_ns) return;
       const auto writer = writers.find(topic.channel_id);
       if (writer == writers.end()) return;
       if (!first_ns) first_ns = message.log_time;
       // Absolute deadlines from the start: no drift accumulates over a long replay.
-      const auto due = rate == 0 ? start
-                                 : start + std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                               static_cast<double>(message.log_time - *first_ns) / rate));
+      const auto due = rate == 0
+                           ? start
+                           : start + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                         static_cast<double>(message.log_time - *first_ns) / rate));
       const auto now = SteadyClock::now();
       if (rate == 0) {
       } else if (due > now) {
         std::this_thread::sleep_until(due);
       } else if (now - due > std::chrono::milliseconds(1)) {
         ++late;
-        worst_late_ms = std::max(worst_late_ms, std::chrono::duration<double, std::milli>(now - due).count());
+        worst_late_ms =
+            std::max(worst_late_ms, std::chrono::duration<double, std::milli>(now - due).count());
       }
       if (runtime::stop_requested()) {
         interrupted = true;
@@ -117,10 +131,13 @@ int paced_replay(const runtime::CommandLine& args) {
     });
     if (interrupted) break;
   } while (args.flag("loop") && !runtime::stop_requested());
-  for (const auto& [channel, writer] : writers) writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  for (const auto& [channel, writer] : writers)
+    writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   const double seconds = std::chrono::duration<double>(SteadyClock::now() - wait_start).count();
-  spdlog::info("published {} samples in {:.3f} s ({:.0f}/s); {} more than 1 ms behind schedule (worst {:.1f} ms)",
-               published, seconds, static_cast<double>(published) / seconds, late, worst_late_ms);
+  spdlog::info(
+      "published {} samples in {:.3f} s ({:.0f}/s); {} more than 1 ms behind schedule (worst "
+      "{:.1f} ms)",
+      published, seconds, static_cast<double>(published) / seconds, late, worst_late_ms);
   return runtime::stop_requested() ? runtime::kExitInterrupted : runtime::kExitOk;
 }
 
@@ -128,13 +145,15 @@ int paced_replay(const runtime::CommandLine& args) {
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
-    if (std::string_view(argv[i]) == "--scenario" || std::string_view(argv[i]).rfind("--scenario=", 0) == 0)
+    if (std::string_view(argv[i]) == "--scenario" ||
+        std::string_view(argv[i]).rfind("--scenario=", 0) == 0)
       return participant::participant_main(argc, argv, "maglev-replay", {"replay"});
   return participant::guarded_main("maglev-replay", [&]() -> int {
-    const runtime::CommandLine args(argc, argv,
-                                    {"rate", "topics", "exclude", "from-step", "to-step", "from-time", "to-time",
-                                     "wait-readers", "domain", "run-id", "qos", "log-level"},
-                                    {"loop"});
+    const runtime::CommandLine args(
+        argc, argv,
+        {"rate", "topics", "exclude", "from-step", "to-step", "from-time", "to-time",
+         "wait-readers", "domain", "run-id", "qos", "log-level"},
+        {"loop"});
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
     return paced_replay(args);

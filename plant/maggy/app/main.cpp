@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
       // Explicit options win: drop the derived ones they name.
       for (std::size_t j = 0; j + 1 < derived.size();) {
         if (std::find(args.begin(), args.end(), derived[j]) != args.end())
-          derived.erase(derived.begin() + static_cast<long>(j), derived.begin() + static_cast<long>(j) + 2);
+          derived.erase(derived.begin() + static_cast<long>(j),
+                        derived.begin() + static_cast<long>(j) + 2);
         else
           j += 2;
       }

@@ -19,9 +19,10 @@ VerticalEquilibrium choose_equilibrium(const MaggyModel& model, std::optional<do
     if (near_z_m && std::abs(e.z_m - *near_z_m) < std::abs(best->z_m - *near_z_m)) best = &e;
   }
   if (best == nullptr)
-    throw std::invalid_argument("maggy plant: no height between the base and 0.5 m where the magnet "
-                                "floats stably in z with zero solenoid currents (" +
-                                std::to_string(equilibria.size()) + " unstable equilibria)");
+    throw std::invalid_argument(
+        "maggy plant: no height between the base and 0.5 m where the magnet "
+        "floats stably in z with zero solenoid currents (" +
+        std::to_string(equilibria.size()) + " unstable equilibria)");
   return *best;
 }
 }  // namespace
@@ -33,9 +34,11 @@ MaggyPlant::MaggyPlant(MaggyPlantConfig config)
       state_(rest_state_on_axis(equilibrium_.z_m)) {
   if (config_.substeps < 1) throw std::invalid_argument("maggy plant: substeps must be >= 1");
   if (config_.params.field_sensor_positions_m.size() > kFieldSensors)
-    throw std::invalid_argument("maggy plant: at most " + std::to_string(kFieldSensors) + " field sensors");
+    throw std::invalid_argument("maggy plant: at most " + std::to_string(kFieldSensors) +
+                                " field sensors");
   for (const auto& d : config_.disturbances)
-    if (d.axis < 0 || d.axis > 5) throw std::invalid_argument("maggy plant: disturbance axis must be 0..5");
+    if (d.axis < 0 || d.axis > 5)
+      throw std::invalid_argument("maggy plant: disturbance axis must be 0..5");
   for (std::size_t i = 0; i < 12; ++i) state_.x(static_cast<int>(i)) += config_.initial_offset[i];
   truth_out_ = declare_output<MagnetTruth>(topics::kMaggyTruth);
   currents_in_ = declare_input<maglev::SolenoidCurrents>(topics::kMaggyCurrent, Feedthrough::kNone);
@@ -45,8 +48,10 @@ Wrench MaggyPlant::disturbance_at(std::int64_t t_ns) const {
   Wrench w;
   for (const auto& d : config_.disturbances) {
     const double value = waveform_value(d.wave, t_ns);
-    if (d.axis < 3) w.force_n(d.axis) += value;
-    else w.torque_nm(d.axis - 3) += value;
+    if (d.axis < 3)
+      w.force_n(d.axis) += value;
+    else
+      w.torque_nm(d.axis - 3) += value;
   }
   return w;
 }
@@ -64,8 +69,8 @@ void MaggyPlant::output(const StepContext&, const InputFrame&, OutputFrame& out)
   truth.field_sensor_count = static_cast<std::uint32_t>(sensors.size());
   for (std::size_t s = 0; s < sensors.size(); ++s) {
     // Every source: base magnets and solenoids (currents held) and the levitating magnet.
-    const Eigen::Vector3d b =
-        model_.sources().field_at(sensors[s], held_currents_) + model_.magnet_field_at(state_, sensors[s]);
+    const Eigen::Vector3d b = model_.sources().field_at(sensors[s], held_currents_) +
+                              model_.magnet_field_at(state_, sensors[s]);
     truth.field_t[s] = {b.x(), b.y(), b.z()};
   }
   out.set(truth_out_, truth);
@@ -75,8 +80,8 @@ void MaggyPlant::advance(const StepContext& ctx, const InputFrame& in) {
   const auto& currents = in.get(currents_in_).current_a;
   for (std::size_t i = 0; i < kSolenoids; ++i) {
     if (!std::isfinite(currents[i]))
-      throw ModelError("maggy plant: solenoid " + std::to_string(i + 1) + " current is not finite at t = " +
-                       std::to_string(ctx.time_s()) + " s");
+      throw ModelError("maggy plant: solenoid " + std::to_string(i + 1) +
+                       " current is not finite at t = " + std::to_string(ctx.time_s()) + " s");
     held_currents_[i] = currents[i];
   }
   // Disturbances are sampled at the start of each substep and held over it.
@@ -95,13 +100,14 @@ void MaggyPlant::check_state(double t_s) const {
       throw ModelError("maggy plant: state is not finite at t = " + std::to_string(t_s) + " s");
   if (model_.lowest_point_m(state_) < model_.sources().top_of_base_m())
     throw ModelError("maggy plant: the magnet fell onto the base at t = " + std::to_string(t_s) +
-                     " s (centre at x = " + std::to_string(state_.px() * 1e3) + " mm, y = " +
-                     std::to_string(state_.py() * 1e3) + " mm, z = " + std::to_string(state_.pz() * 1e3) +
-                     " mm)");
+                     " s (centre at x = " + std::to_string(state_.px() * 1e3) +
+                     " mm, y = " + std::to_string(state_.py() * 1e3) +
+                     " mm, z = " + std::to_string(state_.pz() * 1e3) + " mm)");
   // Beyond this the magnet has left the rig (thrown off sideways or upwards).
   if (std::hypot(state_.px(), state_.py()) > 0.2 || state_.pz() > 0.5)
-    throw ModelError("maggy plant: the magnet left the rig at t = " + std::to_string(t_s) + " s (x = " +
-                     std::to_string(state_.px() * 1e3) + " mm, y = " + std::to_string(state_.py() * 1e3) +
+    throw ModelError("maggy plant: the magnet left the rig at t = " + std::to_string(t_s) +
+                     " s (x = " + std::to_string(state_.px() * 1e3) +
+                     " mm, y = " + std::to_string(state_.py() * 1e3) +
                      " mm, z = " + std::to_string(state_.pz() * 1e3) + " mm)");
 }
 

@@ -16,11 +16,10 @@ namespace {
 // Longest suffixes first, so "_rad_s" wins over "_s".
 const std::vector<std::pair<std::string, std::string>>& unit_suffixes() {
   static const std::vector<std::pair<std::string, std::string>> table = {
-      {"_rad_s", "rad/s"}, {"_m_s", "m/s"}, {"_n_s_m", "N·s/m"}, {"_kg_m2", "kg·m²"},
-      {"_ns", "ns"},       {"_nm", "N·m"},  {"_rad", "rad"},     {"_deg", "deg"},
-      {"_mt", "mT"},       {"_m", "m"},     {"_s", "s"},         {"_n", "N"},
-      {"_a", "A"},         {"_v", "V"},     {"_w", "W"},         {"_j", "J"},
-      {"_t", "T"},         {"_kg", "kg"},   {"_hz", "Hz"}};
+      {"_rad_s", "rad/s"}, {"_m_s", "m/s"}, {"_n_s_m", "N·s/m"}, {"_kg_m2", "kg·m²"}, {"_ns", "ns"},
+      {"_nm", "N·m"},      {"_rad", "rad"}, {"_deg", "deg"},     {"_mt", "mT"},       {"_m", "m"},
+      {"_s", "s"},         {"_n", "N"},     {"_a", "A"},         {"_v", "V"},         {"_w", "W"},
+      {"_j", "J"},         {"_t", "T"},     {"_kg", "kg"},       {"_hz", "Hz"}};
   return table;
 }
 
@@ -28,8 +27,10 @@ double as_number(const idl::Value& value) {
   return std::visit(
       [](const auto& v) -> double {
         using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, std::string>) return std::nan("");
-        else return static_cast<double>(v);
+        if constexpr (std::is_same_v<T, std::string>)
+          return std::nan("");
+        else
+          return static_cast<double>(v);
       },
       value);
 }
@@ -51,7 +52,7 @@ DecodedTopic decoder_for(const RecordedTopic& topic) {
 
 // step -> decoded values of one topic.
 std::map<std::uint64_t, std::vector<idl::Value>> decode_all(const Recording& recording,
-                                                             const DecodedTopic& decoded) {
+                                                            const DecodedTopic& decoded) {
   std::map<std::uint64_t, std::vector<idl::Value>> rows;
   recording.for_each([&](const RecordedTopic& topic, const mcap::MessageView& message) {
     if (&topic != decoded.topic) return;
@@ -64,15 +65,18 @@ std::map<std::uint64_t, std::vector<idl::Value>> decode_all(const Recording& rec
 
 std::string unit_of(const std::string& field_path) {
   // The unit belongs to the last path element, without array indices.
-  std::string leaf = field_path.substr(field_path.rfind('.') == std::string::npos ? 0 : field_path.rfind('.') + 1);
+  std::string leaf =
+      field_path.substr(field_path.rfind('.') == std::string::npos ? 0 : field_path.rfind('.') + 1);
   leaf = leaf.substr(0, leaf.find('['));
   for (const auto& [suffix, unit] : unit_suffixes())
-    if (leaf.size() > suffix.size() && leaf.compare(leaf.size() - suffix.size(), suffix.size(), suffix) == 0)
+    if (leaf.size() > suffix.size() &&
+        leaf.compare(leaf.size() - suffix.size(), suffix.size(), suffix) == 0)
       return unit;
   return "";
 }
 
-std::size_t export_csv(const Recording& recording, const std::string& topic_name, std::ostream& out) {
+std::size_t export_csv(const Recording& recording, const std::string& topic_name,
+                       std::ostream& out) {
   const RecordedTopic& topic = recording.topic(topic_name);
   const DecodedTopic decoded = decoder_for(topic);
   const auto& columns = decoded.decoder->columns();
@@ -89,7 +93,8 @@ std::size_t export_csv(const Recording& recording, const std::string& topic_name
     if (&t != &topic) return;
     decoded.decoder->decode(message.data, values);
     out << static_cast<double>(message.log_time) * 1e-9;
-    for (std::size_t i = 0; i < columns.size(); ++i) out << ',' << idl::format_value(values[i], columns[i].kind);
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      out << ',' << idl::format_value(values[i], columns[i].kind);
     out << '\n';
     ++rows;
   });
@@ -97,8 +102,8 @@ std::size_t export_csv(const Recording& recording, const std::string& topic_name
 }
 
 bool DiffReport::equal() const {
-  return problems.empty() &&
-         std::all_of(topics.begin(), topics.end(), [](const TopicDifference& t) { return t.equal(); });
+  return problems.empty() && std::all_of(topics.begin(), topics.end(),
+                                         [](const TopicDifference& t) { return t.equal(); });
 }
 
 DiffReport diff(const Recording& a, const Recording& b, const std::vector<std::string>& topics,
@@ -119,17 +124,20 @@ DiffReport diff(const Recording& a, const Recording& b, const std::vector<std::s
     const RecordedTopic* ta = find(a);
     const RecordedTopic* tb = find(b);
     if (ta == nullptr || tb == nullptr) {
-      report.problems.push_back("topic " + name + " is only in " + (ta ? a.path().string() : b.path().string()));
+      report.problems.push_back("topic " + name + " is only in " +
+                                (ta ? a.path().string() : b.path().string()));
       continue;
     }
     if (ta->type_name != tb->type_name) {
-      report.problems.push_back("topic " + name + ": types differ (" + ta->type_name + " vs " + tb->type_name + ")");
+      report.problems.push_back("topic " + name + ": types differ (" + ta->type_name + " vs " +
+                                tb->type_name + ")");
       continue;
     }
     const DecodedTopic da = decoder_for(*ta);
     const DecodedTopic db = decoder_for(*tb);
     if (da.decoder->columns() != db.decoder->columns()) {
-      report.problems.push_back("topic " + name + ": the recordings define " + ta->type_name + " differently");
+      report.problems.push_back("topic " + name + ": the recordings define " + ta->type_name +
+                                " differently");
       continue;
     }
     const auto rows_a = decode_all(a, da);
@@ -184,7 +192,8 @@ nlohmann::json summary_from_recording(const Recording& recording) {
   std::map<std::string, const runtime::SignalCodec*> codecs;
   for (const auto& topic : recording.topics())
     for (std::size_t i = 0; i < std::variant_size_v<Signal>; ++i)
-      if (runtime::codec_for(i).idl_type_name() == topic.type_name) codecs[topic.topic] = &runtime::codec_for(i);
+      if (runtime::codec_for(i).idl_type_name() == topic.type_name)
+        codecs[topic.topic] = &runtime::codec_for(i);
   const auto base_step_ns = recording.base_step_ns();
   std::map<std::string, std::shared_ptr<void>> samples;
   recording.for_each([&](const RecordedTopic& topic, const mcap::MessageView& message) {
@@ -198,17 +207,20 @@ nlohmann::json summary_from_recording(const Recording& recording) {
     codec->second->deserialize(message.data.data(), message.data.size(), sample.get());
     Signal value;
     const runtime::Stamp stamp = codec->second->decode(sample.get(), value);
-    producer.observer.observe(stamp.sim_time_ns, static_cast<std::int64_t>(topic.period_steps) * base_step_ns, value);
+    producer.observer.observe(stamp.sim_time_ns,
+                              static_cast<std::int64_t>(topic.period_steps) * base_step_ns, value);
   });
   std::map<std::string, std::uint64_t> digests;
   std::vector<nlohmann::json> partials;
   nlohmann::json participants = nlohmann::json::object();
   for (const auto& [name, producer] : producers) {
     digests[name] = producer.digest.value();
-    participants[name] = {{"digest", digest_hex(producer.digest.value())}, {"samples", producer.samples}};
+    participants[name] = {{"digest", digest_hex(producer.digest.value())},
+                          {"samples", producer.samples}};
     partials.push_back(producer.observer.partial());
   }
-  const double sim_s = static_cast<double>(recording.total_steps()) * static_cast<double>(base_step_ns) * 1e-9;
+  const double sim_s =
+      static_cast<double>(recording.total_steps()) * static_cast<double>(base_step_ns) * 1e-9;
   nlohmann::json result = {{"scenario", recording.run_value("scenario_name")},
                            {"mode", "recording"},
                            {"run_id", recording.run_id()},

@@ -2,9 +2,9 @@
 
 #include "maglev/idl/compare.hpp"
 #include "maglev/idl/type_library.hpp"
+#include "maglev/recording/recording_writer.hpp"
 #include "maglev/runtime/embedded_idl.hpp"
 #include "maglev/runtime/signal_codec.hpp"
-#include "maglev/recording/recording_writer.hpp"
 
 namespace maglev::recording {
 
@@ -30,11 +30,13 @@ Recording Recording::open(const std::filesystem::path& path) {
     RecordedTopic topic;
     topic.channel_id = id;
     topic.topic = channel.topic;
-    if (const auto schema = reader.schemas().find(channel.schema_id); schema != reader.schemas().end()) {
+    if (const auto schema = reader.schemas().find(channel.schema_id);
+        schema != reader.schemas().end()) {
       topic.type_name = schema->second.name;
       topic.schema_text.assign(schema->second.data.begin(), schema->second.data.end());
     }
-    if (const auto p = channel.metadata.find("producer"); p != channel.metadata.end()) topic.producer = p->second;
+    if (const auto p = channel.metadata.find("producer"); p != channel.metadata.end())
+      topic.producer = p->second;
     if (const auto p = channel.metadata.find("period_steps"); p != channel.metadata.end())
       topic.period_steps = static_cast<std::uint32_t>(std::stoul(p->second));
     topic.message_count = counts[id];
@@ -43,8 +45,8 @@ Recording Recording::open(const std::filesystem::path& path) {
   if (const auto run = reader.metadata().find(kRunMetadata); run != reader.metadata().end())
     recording.run_ = run->second;
   else
-    throw RecordingError(path.string() + ": not a maglev recording (no '" + std::string(kRunMetadata) +
-                         "' metadata record)");
+    throw RecordingError(path.string() + ": not a maglev recording (no '" +
+                         std::string(kRunMetadata) + "' metadata record)");
   return recording;
 }
 
@@ -53,7 +55,8 @@ const RecordedTopic& Recording::topic(std::string_view name) const {
     if (topic.topic == name) return topic;
   std::string known;
   for (const auto& topic : topics_) known += (known.empty() ? "" : ", ") + topic.topic;
-  throw RecordingError("no topic '" + std::string(name) + "' in " + path_.string() + " (it has: " + known + ")");
+  throw RecordingError("no topic '" + std::string(name) + "' in " + path_.string() +
+                       " (it has: " + known + ")");
 }
 
 const RecordedTopic* Recording::topic_of_channel(std::uint16_t channel_id) const {
@@ -67,16 +70,23 @@ std::string Recording::run_value(const std::string& key) const {
   return found == run_.end() ? std::string() : found->second;
 }
 
-std::int64_t Recording::base_step_ns() const { return std::stoll(run_value("base_step_ns")); }
-std::int64_t Recording::total_steps() const { return std::stoll(run_value("total_steps")); }
-std::uint32_t Recording::run_id() const { return static_cast<std::uint32_t>(std::stoul(run_value("run_id"))); }
+std::int64_t Recording::base_step_ns() const {
+  return std::stoll(run_value("base_step_ns"));
+}
+std::int64_t Recording::total_steps() const {
+  return std::stoll(run_value("total_steps"));
+}
+std::uint32_t Recording::run_id() const {
+  return static_cast<std::uint32_t>(std::stoul(run_value("run_id")));
+}
 
 const std::map<std::string, std::string>* Recording::end() const {
   const auto found = reader_.metadata().find(kEndMetadata);
   return found == reader_.metadata().end() ? nullptr : &found->second;
 }
 
-void Recording::for_each(const std::function<void(const RecordedTopic&, const mcap::MessageView&)>& fn) const {
+void Recording::for_each(
+    const std::function<void(const RecordedTopic&, const mcap::MessageView&)>& fn) const {
   reader_.for_each_message([&](const mcap::MessageView& message) {
     if (const RecordedTopic* topic = topic_of_channel(message.channel_id)) fn(*topic, message);
   });
@@ -90,7 +100,8 @@ void check_types_match_build(const Recording& recording) {
     if (codec == nullptr)
       throw RecordingError("topic " + topic.topic + ": type " + topic.type_name +
                            " does not exist in this build");
-    const auto recorded = idl::TypeLibrary::parse(topic.schema_text, "recorded schema of " + topic.type_name);
+    const auto recorded =
+        idl::TypeLibrary::parse(topic.schema_text, "recorded schema of " + topic.type_name);
     const auto built = idl::TypeLibrary::parse(runtime::self_contained_idl(codec->idl_file()),
                                                std::string(codec->idl_file()));
     std::string difference;

@@ -16,7 +16,8 @@ const runtime::SignalCodec& codec_named(const std::string& type_name) {
 }
 }  // namespace
 
-ReplaySource::ReplaySource(const ReplayConfig& config) : topics_(config.topics), file_(config.file) {
+ReplaySource::ReplaySource(const ReplayConfig& config)
+    : topics_(config.topics), file_(config.file) {
   if (config.topics.empty()) throw std::invalid_argument("replay: no topic to replay");
   Recording recording = [&] {
     try {
@@ -35,9 +36,10 @@ ReplaySource::ReplaySource(const ReplayConfig& config) : topics_(config.topics),
                                 std::to_string(recording.base_step_ns()) + " ns, the scenario " +
                                 std::to_string(config.base_step_ns) + " ns");
   if (recording.run_id() != config.run_id)
-    throw std::invalid_argument("replay: " + config.file.string() + " was recorded as run " +
-                                std::to_string(recording.run_id()) + "; replay it in a run with the same id (run_id: " +
-                                std::to_string(recording.run_id()) + ") so its samples stay byte-identical");
+    throw std::invalid_argument(
+        "replay: " + config.file.string() + " was recorded as run " +
+        std::to_string(recording.run_id()) + "; replay it in a run with the same id (run_id: " +
+        std::to_string(recording.run_id()) + ") so its samples stay byte-identical");
   std::map<std::uint16_t, std::size_t> output_of_channel;
   std::vector<const runtime::SignalCodec*> codecs;
   for (const auto& name : config.topics) {
@@ -71,8 +73,9 @@ ReplaySource::ReplaySource(const ReplayConfig& config) : topics_(config.topics),
     codec.encode(stamp, value, buffers[out].get());
     codec.serialize(buffers[out].get(), reencoded);
     if (!std::equal(reencoded.begin(), reencoded.end(), message.data.begin(), message.data.end()))
-      throw std::invalid_argument("replay: the sample of " + topic.topic + " at step " + std::to_string(stamp.step) +
-                                  " does not re-encode to its recorded bytes with this build's types");
+      throw std::invalid_argument(
+          "replay: the sample of " + topic.topic + " at step " + std::to_string(stamp.step) +
+          " does not re-encode to its recorded bytes with this build's types");
     samples_[out].emplace(stamp.step, std::move(value));
     last_step_ = std::max(last_step_, static_cast<std::int64_t>(stamp.step));
   });
@@ -82,8 +85,9 @@ void ReplaySource::output(const StepContext& ctx, const InputFrame&, OutputFrame
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     const auto found = samples_[i].find(ctx.step);
     if (found == samples_[i].end())
-      throw ModelError("replay: " + file_.string() + " has no sample of " + topics_[i] + " at step " +
-                       std::to_string(ctx.step) + " (it ends at step " + std::to_string(last_step_) + ")");
+      throw ModelError("replay: " + file_.string() + " has no sample of " + topics_[i] +
+                       " at step " + std::to_string(ctx.step) + " (it ends at step " +
+                       std::to_string(last_step_) + ")");
     out.set_value(i, found->second);
   }
 }

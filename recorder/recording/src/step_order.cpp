@@ -20,7 +20,8 @@ void StepOrder::push(std::size_t topic, std::uint64_t step, std::int64_t sim_tim
                              " arrived after step " + std::to_string(latest_[topic]));
   const auto period = static_cast<std::int64_t>(periods_[topic]);
   const std::int64_t expected = latest_[topic] < 0 ? 0 : latest_[topic] + period;
-  if (signed_step > expected) missed_ += static_cast<std::uint64_t>((signed_step - expected) / period);
+  if (signed_step > expected)
+    missed_ += static_cast<std::uint64_t>((signed_step - expected) / period);
   latest_[topic] = signed_step;
   pending_[topic].push_back({step, sim_time_ns, std::move(cdr), publish_time_ns});
 }
@@ -45,7 +46,8 @@ void StepOrder::drain(const Emit& emit) {
       if (pending_[t].empty()) continue;
       const auto step = static_cast<std::int64_t>(pending_[t].front().step);
       if (step > complete) continue;
-      if (best == pending_.size() || pending_[t].front().step < pending_[best].front().step) best = t;
+      if (best == pending_.size() || pending_[t].front().step < pending_[best].front().step)
+        best = t;
     }
     if (best == pending_.size()) return;
     const Sample& sample = pending_[best].front();

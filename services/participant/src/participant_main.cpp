@@ -1,8 +1,8 @@
 #include "maglev/participant/participant_main.hpp"
 
-#include <algorithm>
-
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
 
 #include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/run_settings.hpp"
@@ -21,9 +21,10 @@ int participant_main(int argc, char** argv, std::string_view program,
     options.insert({"scenario", "participant"});
     const runtime::CommandLine args(argc, argv, options, {"help"});
     if (args.flag("help")) {
-      spdlog::info("usage: {} --scenario FILE --participant NAME [--domain N] [--run-id N] "
-                   "[--qos FILE] [--log-level LEVEL]",
-                   program);
+      spdlog::info(
+          "usage: {} --scenario FILE --participant NAME [--domain N] [--run-id N] "
+          "[--qos FILE] [--log-level LEVEL]",
+          program);
       return ExitCode::kExitOk;
     }
     runtime::setup_logging(args.value("log-level").value_or(""));
@@ -35,7 +36,8 @@ int participant_main(int argc, char** argv, std::string_view program,
     const auto& me = plan.participant(name);
     if (std::find(accepted_kinds.begin(), accepted_kinds.end(), me.kind) == accepted_kinds.end())
       throw runtime::UsageError("participant '" + name + "' is a " + me.kind + ", which " +
-                                std::string(program) + " does not run (see maglev-run --print-commands)");
+                                std::string(program) +
+                                " does not run (see maglev-run --print-commands)");
     const auto lockstep = scenario::effective_lockstep(loaded.scenario);
 
     runtime::HostOptions host;

@@ -31,9 +31,15 @@ RunSettings run_settings(const runtime::CommandLine& args,
     const auto& block = scenario.record();
     record.path = args.value("record").value_or(block.path());
     switch (block.compression()) {
-      case maglev::scenario::Record::ZSTD: record.compression = "zstd"; break;
-      case maglev::scenario::Record::LZ4: record.compression = "lz4"; break;
-      case maglev::scenario::Record::NONE: record.compression = ""; break;
+      case maglev::scenario::Record::ZSTD:
+        record.compression = "zstd";
+        break;
+      case maglev::scenario::Record::LZ4:
+        record.compression = "lz4";
+        break;
+      case maglev::scenario::Record::NONE:
+        record.compression = "";
+        break;
     }
     record.chunk_size_bytes = block.chunk_size_bytes();
     record.flush_interval_s = block.flush_interval_s();
@@ -45,7 +51,8 @@ RunSettings run_settings(const runtime::CommandLine& args,
 
 scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,
                                       const RunSettings& settings) {
-  return settings.record ? scenario::with_recorder(loaded.plan, settings.record->batched) : loaded.plan;
+  return settings.record ? scenario::with_recorder(loaded.plan, settings.record->batched)
+                         : loaded.plan;
 }
 
 }  // namespace maglev::participant

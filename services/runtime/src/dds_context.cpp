@@ -1,18 +1,19 @@
 #include "maglev/runtime/dds_context.hpp"
 
-#include <mutex>
-#include <stdexcept>
-
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <mutex>
+#include <stdexcept>
 
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-std::string run_partition(std::uint32_t run_id) { return "maglev-run-" + std::to_string(run_id); }
+std::string run_partition(std::uint32_t run_id) {
+  return "maglev-run-" + std::to_string(run_id);
+}
 
 namespace {
 void load_profiles_once(const std::filesystem::path& qos_file) {

@@ -7,11 +7,13 @@
 namespace maglev::runtime {
 namespace {
 
-void append_inlined(std::string_view file, std::set<std::string, std::less<>>& done, std::string& out) {
+void append_inlined(std::string_view file, std::set<std::string, std::less<>>& done,
+                    std::string& out) {
   if (done.count(file) > 0) return;
   const auto& files = embedded_idl_files();
   const auto found = files.find(file);
-  if (found == files.end()) throw std::invalid_argument("no IDL file " + std::string(file) + " in this build");
+  if (found == files.end())
+    throw std::invalid_argument("no IDL file " + std::string(file) + " in this build");
   done.emplace(file);
   std::istringstream lines(found->second);
   for (std::string line; std::getline(lines, line);) {

@@ -1,13 +1,12 @@
 #include "maglev/runtime/lockstep_session.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
-#include <thread>
-
-#include <nlohmann/json.hpp>
-
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
+#include <thread>
 
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
@@ -47,7 +46,8 @@ LockstepSession::LockstepSession(DdsContext& dds, SessionOptions options, Lockst
                 TypeSupport(std::make_unique<control::ParticipantStatusPubSubType>().release())),
       kControlWriterProfile);
   grant_reader_ = dds.create_reader(
-      dds.topic(kGrantTopic, TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
+      dds.topic(kGrantTopic,
+                TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
       kControlReaderProfile, grant_listener_.get(), StatusMask::data_available());
 }
 
@@ -89,7 +89,9 @@ void LockstepSession::after_change_locked() {
       const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                               std::chrono::system_clock::now().time_since_epoch())
                               .count();
-      const double late_us = static_cast<double>(now_ns - start_wall_ns_ - (completed + 1) * options_.base_step_ns) * 1e-3;
+      const double late_us =
+          static_cast<double>(now_ns - start_wall_ns_ - (completed + 1) * options_.base_step_ns) *
+          1e-3;
       lateness_us_.push_back(late_us);
       if (late_us > 0) ++late_steps_;
     }
@@ -132,7 +134,9 @@ void LockstepSession::report_locked(int state, const std::string& detail) {
     if (options_.real_time && !lateness_us_.empty()) {
       std::vector<double> sorted = lateness_us_;
       std::sort(sorted.begin(), sorted.end());
-      const auto at = [&](double q) { return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+      const auto at = [&](double q) {
+        return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+      };
       summary["realtime"][options_.name] = {{"steps", sorted.size()},
                                             {"late_steps", late_steps_},
                                             {"lateness_p50_us", at(0.5)},
@@ -185,7 +189,8 @@ int LockstepSession::run() {
     std::string missing = task_.unmatched_connections();
     SubscriptionMatchedStatus grant_status;
     grant_reader_->get_subscription_matched_status(grant_status);
-    if (grant_status.current_count < 1) missing += std::string(missing.empty() ? "" : "; ") + "the clock";
+    if (grant_status.current_count < 1)
+      missing += std::string(missing.empty() ? "" : "; ") + "the clock";
     if (missing.empty()) break;
     {
       const std::lock_guard lock(mutex_);
@@ -246,7 +251,8 @@ int LockstepSession::run() {
     const double idle_s = seconds_since(last_activity_);
     const double limit_s = options_.stall_timeout_s + (task_.finished() ? 10.0 : 5.0);
     if (idle_s > limit_s) {
-      const std::string waiting = task_.finished() ? "the clock to end the run" : task_.waiting_for();
+      const std::string waiting =
+          task_.finished() ? "the clock to end the run" : task_.waiting_for();
       failure_ = "no progress for " + std::to_string(static_cast<int>(idle_s)) +
                  " s, waiting for " + waiting;
       spdlog::error("{}: {}", options_.name, failure_);

@@ -1,9 +1,10 @@
 #include "maglev/runtime/participant_host.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <spdlog/spdlog.h>
 
 #include "maglev/core/digest.hpp"
 #include "maglev/core/run_metrics.hpp"
@@ -79,7 +80,8 @@ class ParticipantHost::Impl final : public LockstepTask {
   }
   std::string summary_json() const override {
     nlohmann::json summary = observer_.partial();
-    if (engine_.skipped_steps() > 0) summary["skipped_steps"][options_.name] = engine_.skipped_steps();
+    if (engine_.skipped_steps() > 0)
+      summary["skipped_steps"][options_.name] = engine_.skipped_steps();
     return summary.dump();
   }
   void on_end(RunEnd how, const std::string&) override {
@@ -149,8 +151,9 @@ class ParticipantHost::Impl final : public LockstepTask {
 ParticipantHost::Impl::Impl(Component& component, HostOptions options)
     : component_(component),
       options_(std::move(options)),
-      engine_(component, options_.engine,
-              [this](std::size_t i, const StepContext& ctx, const Signal& v) { publish(i, ctx, v); }) {
+      engine_(
+          component, options_.engine,
+          [this](std::size_t i, const StepContext& ctx, const Signal& v) { publish(i, ctx, v); }) {
   dds_ = std::make_unique<DdsContext>(options_.name, options_.domain_id, options_.run_id,
                                       options_.qos_file);
   for (const auto& port : component_.outputs()) {
@@ -165,10 +168,11 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
   for (std::size_t j = 0; j < inputs.size(); ++j) {
     const SignalCodec& codec = codec_for(inputs[j].signal_index);
     listeners_.push_back(std::make_unique<InputListener>(*this, j, codec));
-    readers_.emplace_back(inputs[j].topic,
-                          dds_->create_reader(dds_->topic(inputs[j].topic, codec.make_type_support()),
-                                              kDataReaderProfile, listeners_.back().get(),
-                                              StatusMask::data_available()));
+    readers_.emplace_back(
+        inputs[j].topic,
+        dds_->create_reader(dds_->topic(inputs[j].topic, codec.make_type_support()),
+                            kDataReaderProfile, listeners_.back().get(),
+                            StatusMask::data_available()));
   }
   if (options_.record_batches && !component_.outputs().empty()) {
     batch_.participant(options_.name);
@@ -180,8 +184,9 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
   }
   session_ = std::make_unique<LockstepSession>(
       *dds_,
-      SessionOptions{options_.name, options_.run_id, options_.window_steps, options_.ready_timeout_s,
-                     options_.stall_timeout_s, options_.real_time, options_.engine.base_step_ns},
+      SessionOptions{options_.name, options_.run_id, options_.window_steps,
+                     options_.ready_timeout_s, options_.stall_timeout_s, options_.real_time,
+                     options_.engine.base_step_ns},
       *this);
 }
 
@@ -203,13 +208,16 @@ void ParticipantHost::Impl::publish(std::size_t output_index, const StepContext&
     batch_.samples().push_back(std::move(recorded));
   }
   if (!channel.writer->write(channel.sample.get()))
-    throw std::runtime_error("DDS write failed on topic " + component_.outputs()[output_index].topic +
-                             " at step " + std::to_string(ctx.step));
+    throw std::runtime_error("DDS write failed on topic " +
+                             component_.outputs()[output_index].topic + " at step " +
+                             std::to_string(ctx.step));
 }
 
 ParticipantHost::ParticipantHost(Component& component, HostOptions options)
     : impl_(std::make_unique<Impl>(component, std::move(options))) {}
 ParticipantHost::~ParticipantHost() = default;
-int ParticipantHost::run() { return impl_->run(); }
+int ParticipantHost::run() {
+  return impl_->run();
+}
 
 }  // namespace maglev::runtime

@@ -1,20 +1,21 @@
 #include "maglev/runtime/process.hpp"
 
-#include <csignal>
-#include <cstdlib>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cstdlib>
 #include <string>
-
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
 
 namespace maglev::runtime {
 namespace {
 std::atomic<int> g_stop_signal{0};
 
-extern "C" void on_stop_signal(int signal_number) { g_stop_signal.store(signal_number); }
+extern "C" void on_stop_signal(int signal_number) {
+  g_stop_signal.store(signal_number);
+}
 }  // namespace
 
 void setup_logging(const std::string& level) {
@@ -30,7 +31,7 @@ void setup_logging(const std::string& level) {
 }
 
 void install_stop_signals() {
-  struct sigaction action{};
+  struct sigaction action {};
   action.sa_handler = on_stop_signal;
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
@@ -43,8 +44,12 @@ void install_stop_signals() {
   }
 }
 
-bool stop_requested() { return g_stop_signal.load() != 0; }
-int stop_signal() { return g_stop_signal.load(); }
+bool stop_requested() {
+  return g_stop_signal.load() != 0;
+}
+int stop_signal() {
+  return g_stop_signal.load();
+}
 
 std::filesystem::path executable_dir() {
   std::error_code error;
@@ -53,13 +58,14 @@ std::filesystem::path executable_dir() {
 }
 
 std::filesystem::path default_qos_file() {
-  if (const char* env = std::getenv("MAGLEV_QOS_FILE"); env != nullptr && *env != '\0')
-    return env;
+  if (const char* env = std::getenv("MAGLEV_QOS_FILE"); env != nullptr && *env != '\0') return env;
   const auto installed = executable_dir() / ".." / "share" / "maglev" / "maglev_qos.xml";
   if (std::filesystem::exists(installed)) return std::filesystem::weakly_canonical(installed);
   return MAGLEV_SOURCE_QOS_FILE;
 }
 
-const char* software_version() { return MAGLEV_VERSION; }
+const char* software_version() {
+  return MAGLEV_VERSION;
+}
 
 }  // namespace maglev::runtime

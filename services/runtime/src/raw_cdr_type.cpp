@@ -1,10 +1,10 @@
 #include "maglev/runtime/raw_cdr_type.hpp"
 
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "maglev/runtime/signal_codec.hpp"
 
@@ -38,7 +38,9 @@ std::function<std::uint32_t()> RawCdrType::getSerializedSizeProvider(void* data)
   return [data] { return static_cast<std::uint32_t>(static_cast<RawSample*>(data)->bytes.size()); };
 }
 
-void* RawCdrType::createData() { return std::make_unique<RawSample>().release(); }
+void* RawCdrType::createData() {
+  return std::make_unique<RawSample>().release();
+}
 
 void RawCdrType::deleteData(void* data) {
   // Ownership comes back from Fast DDS as the void* that createData() released.

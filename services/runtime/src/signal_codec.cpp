@@ -1,10 +1,10 @@
 #include "maglev/runtime/signal_codec.hpp"
 
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "maglev_bogie.h"
 #include "maglev_bogiePubSubTypes.h"
@@ -75,8 +75,12 @@ void from_idl(const bogie::GapMeasurement& d, GapReadings& s) {
   s.status = copy_array<std::uint32_t>(d.status());
 }
 
-void to_idl(const CoilVoltages& s, bogie::CoilCommand& d) { d.voltage_v(s.voltage_v); }
-void from_idl(const bogie::CoilCommand& d, CoilVoltages& s) { s.voltage_v = d.voltage_v(); }
+void to_idl(const CoilVoltages& s, bogie::CoilCommand& d) {
+  d.voltage_v(s.voltage_v);
+}
+void from_idl(const bogie::CoilCommand& d, CoilVoltages& s) {
+  s.voltage_v = d.voltage_v();
+}
 
 void to_idl(const CoilCurrents& s, bogie::CoilCurrent& d) {
   d.current_a(s.current_a);
@@ -121,8 +125,8 @@ void to_idl(const MagnetTruth& s, maggy::MagnetState& d) {
   d.field_sensor_count(s.field_sensor_count);
 }
 void from_idl(const maggy::MagnetState& d, MagnetTruth& s) {
-  const std::array<const std::array<double, 3>*, 4> parts = {&d.position_m(), &d.euler_rad(),
-                                                             &d.velocity_m_s(), &d.euler_rate_rad_s()};
+  const std::array<const std::array<double, 3>*, 4> parts = {
+      &d.position_m(), &d.euler_rad(), &d.velocity_m_s(), &d.euler_rate_rad_s()};
   for (std::size_t p = 0; p < parts.size(); ++p)
     for (std::size_t i = 0; i < 3; ++i) s.state[3 * p + i] = (*parts[p])[i];
   s.force_n = d.force_n();
@@ -217,8 +221,8 @@ class TypedCodec final : public SignalCodec {
 const SignalCodec& codec_for(std::size_t signal_index) {
   static const TypedCodec<BogieTruth, bogie::PlantState, bogie::PlantStatePubSubType> truth(
       "maglev::bogie::PlantState", "maglev_bogie.idl");
-  static const TypedCodec<GapReadings, bogie::GapMeasurement, bogie::GapMeasurementPubSubType>
-      gaps("maglev::bogie::GapMeasurement", "maglev_bogie.idl");
+  static const TypedCodec<GapReadings, bogie::GapMeasurement, bogie::GapMeasurementPubSubType> gaps(
+      "maglev::bogie::GapMeasurement", "maglev_bogie.idl");
   static const TypedCodec<CoilVoltages, bogie::CoilCommand, bogie::CoilCommandPubSubType> command(
       "maglev::bogie::CoilCommand", "maglev_bogie.idl");
   static const TypedCodec<CoilCurrents, bogie::CoilCurrent, bogie::CoilCurrentPubSubType> current(
@@ -229,10 +233,11 @@ const SignalCodec& codec_for(std::size_t signal_index) {
       field("maglev::maggy::FieldMeasurement", "maglev_maggy.idl");
   static const TypedCodec<PwmDuties, maggy::PwmCommand, maggy::PwmCommandPubSubType> pwm(
       "maglev::maggy::PwmCommand", "maglev_maggy.idl");
-  static const TypedCodec<SolenoidCurrents, maggy::SolenoidCurrent, maggy::SolenoidCurrentPubSubType>
+  static const TypedCodec<SolenoidCurrents, maggy::SolenoidCurrent,
+                          maggy::SolenoidCurrentPubSubType>
       solenoid("maglev::maggy::SolenoidCurrent", "maglev_maggy.idl");
-  static const SignalCodec* const table[] = {&truth, &gaps, &command, &current,
-                                             &magnet, &field, &pwm, &solenoid};
+  static const SignalCodec* const table[] = {&truth,  &gaps,  &command, &current,
+                                             &magnet, &field, &pwm,     &solenoid};
   static_assert(std::size(table) == std::variant_size_v<Signal>);
   if (signal_index >= std::size(table))
     throw std::out_of_range("no codec for signal index " + std::to_string(signal_index));

@@ -79,15 +79,21 @@ TEST(CausalLoop, TheLoopClosesWithinEachStep) {
   std::unique_ptr<StepEngine> plant_engine;
   std::unique_ptr<StepEngine> controller_engine;
   std::unique_ptr<StepEngine> actuator_engine;
-  plant_engine = std::make_unique<StepEngine>(
-      plant, StepEngineConfig{1, 1, kFinal, {1}},
-      [&](std::size_t, const StepContext& ctx, const Signal& v) { controller_engine->push_input(0, ctx.step, v); });
-  controller_engine = std::make_unique<StepEngine>(
-      controller, StepEngineConfig{1, 1, kFinal, {1}},
-      [&](std::size_t, const StepContext& ctx, const Signal& v) { actuator_engine->push_input(0, ctx.step, v); });
-  actuator_engine = std::make_unique<StepEngine>(
-      actuator, StepEngineConfig{1, 1, kFinal, {1}},
-      [&](std::size_t, const StepContext& ctx, const Signal& v) { plant_engine->push_input(0, ctx.step, v); });
+  plant_engine =
+      std::make_unique<StepEngine>(plant, StepEngineConfig{1, 1, kFinal, {1}},
+                                   [&](std::size_t, const StepContext& ctx, const Signal& v) {
+                                     controller_engine->push_input(0, ctx.step, v);
+                                   });
+  controller_engine =
+      std::make_unique<StepEngine>(controller, StepEngineConfig{1, 1, kFinal, {1}},
+                                   [&](std::size_t, const StepContext& ctx, const Signal& v) {
+                                     actuator_engine->push_input(0, ctx.step, v);
+                                   });
+  actuator_engine =
+      std::make_unique<StepEngine>(actuator, StepEngineConfig{1, 1, kFinal, {1}},
+                                   [&](std::size_t, const StepContext& ctx, const Signal& v) {
+                                     plant_engine->push_input(0, ctx.step, v);
+                                   });
   for (auto* engine : {plant_engine.get(), controller_engine.get(), actuator_engine.get()})
     engine->grant_through(kFinal);
   // Run in any order, repeatedly: the result depends only on the step indices.

@@ -82,7 +82,7 @@ TEST(RunMetrics, ObserverEnergyIsVoltageTimesMeanCurrentTimesStep) {
   CoilCurrents c;
   c.current_a = {1.0, 2.0, 0.0, -1.0};
   c.voltage_v = {2.0, 1.0, 5.0, -3.0};
-  observer.observe(0, 1'000'000, c);   // 1 ms
+  observer.observe(0, 1'000'000, c);  // 1 ms
   observer.observe(1'000'000, 1'000'000, c);
   const auto partial = observer.partial();
   EXPECT_NEAR(partial["coils"]["energy_j"].get<double>(), 2 * (2 + 2 + 0 + 3) * 1e-3, 1e-15);

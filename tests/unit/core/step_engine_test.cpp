@@ -56,10 +56,11 @@ struct Published {
 TEST(StepEngine, RunsOnlyGrantedSteps) {
   Probe probe(false);
   std::vector<Published> published;
-  StepEngine engine(probe, {1000, 1, 9, {}}, [&](std::size_t, const StepContext& ctx, const Signal& v) {
-    const auto& c = std::get<CoilVoltages>(v);
-    published.push_back({ctx.step, c.voltage_v[0], c.voltage_v[1], c.voltage_v[2]});
-  });
+  StepEngine engine(
+      probe, {1000, 1, 9, {}}, [&](std::size_t, const StepContext& ctx, const Signal& v) {
+        const auto& c = std::get<CoilVoltages>(v);
+        published.push_back({ctx.step, c.voltage_v[0], c.voltage_v[1], c.voltage_v[2]});
+      });
   EXPECT_EQ(engine.run(), 0u);
   EXPECT_TRUE(engine.blocked_on_grant());
   engine.grant_through(3);
@@ -102,8 +103,9 @@ TEST(StepEngine, SlowConsumerTakesTheLatestProducerSample) {
 TEST(StepEngine, PeriodSetsActiveStepsAndCompletion) {
   Probe probe(false);
   std::vector<std::uint64_t> steps;
-  StepEngine engine(probe, {10, 4, 9, {}},
-                    [&](std::size_t, const StepContext& ctx, const Signal&) { steps.push_back(ctx.step); });
+  StepEngine engine(probe, {10, 4, 9, {}}, [&](std::size_t, const StepContext& ctx, const Signal&) {
+    steps.push_back(ctx.step);
+  });
   engine.grant_through(4);
   engine.run();
   EXPECT_EQ(steps, (std::vector<std::uint64_t>{0, 4}));
@@ -119,7 +121,8 @@ TEST(StepEngine, NoFeedthroughInputPublishesBeforeItArrives) {
   // A plant: publishes y_k from its state, then needs u_k to advance.
   Probe plant(true, Feedthrough::kNone);
   int published = 0;
-  StepEngine engine(plant, {1, 1, 2, {1}}, [&](std::size_t, const StepContext&, const Signal&) { ++published; });
+  StepEngine engine(plant, {1, 1, 2, {1}},
+                    [&](std::size_t, const StepContext&, const Signal&) { ++published; });
   engine.grant_through(2);
   engine.run();
   EXPECT_EQ(published, 1);
@@ -136,10 +139,10 @@ TEST(StepEngine, RejectsBrokenSampleStreams) {
   Probe probe(true);
   StepEngine engine(probe, {1, 1, 20, {5}}, [](std::size_t, const StepContext&, const Signal&) {});
   engine.push_input(0, 0, reading(1));
-  EXPECT_THROW(engine.push_input(0, 0, reading(1)), ProtocolError);   // repeated step
-  EXPECT_THROW(engine.push_input(0, 7, reading(1)), ProtocolError);   // not a multiple of 5
+  EXPECT_THROW(engine.push_input(0, 0, reading(1)), ProtocolError);      // repeated step
+  EXPECT_THROW(engine.push_input(0, 7, reading(1)), ProtocolError);      // not a multiple of 5
   EXPECT_THROW(engine.push_input(0, 5, CoilVoltages{}), ProtocolError);  // wrong signal type
-  engine.push_input(0, 10, reading(1));  // step 5 skipped
+  engine.push_input(0, 10, reading(1));                                  // step 5 skipped
   engine.grant_through(20);
   EXPECT_THROW(engine.run(), ProtocolError);  // step 5 needs sample 5, but the next is 10
 }
@@ -168,7 +171,9 @@ TEST(StepEngine, RealTimeSkipsStepsWhoseSamplesNeverCame) {
   std::vector<std::uint64_t> steps;
   StepEngineConfig config{1, 1, 20, {1}};
   config.skip_missing_steps = true;
-  StepEngine engine(probe, config, [&](std::size_t, const StepContext& ctx, const Signal&) { steps.push_back(ctx.step); });
+  StepEngine engine(probe, config, [&](std::size_t, const StepContext& ctx, const Signal&) {
+    steps.push_back(ctx.step);
+  });
   engine.grant_through(20);
   engine.push_input(0, 0, reading(1));
   engine.push_input(0, 1, reading(1));

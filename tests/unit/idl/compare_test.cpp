@@ -93,7 +93,8 @@ TEST(SameTypeDefinition, ReorderedFields) {
 
 TEST(SameTypeDefinition, ChangeInAUsedTypeNamesThatType) {
   const std::string schema =
-      replace_once(build_schema(), "unsigned long long step;  // base-step index k", "long long step;  // base-step index k");
+      replace_once(build_schema(), "unsigned long long step;  // base-step index k",
+                   "long long step;  // base-step index k");
   EXPECT_EQ(difference(schema),
             "maglev::StepStamp: field 1 'step': long long vs unsigned long long");
   EXPECT_EQ(difference(schema, "maglev::bogie::PlantState"),

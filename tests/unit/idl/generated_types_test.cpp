@@ -182,8 +182,8 @@ TEST_F(GeneratedTypes, StepGrant) {
   grant.reason("plant failed");
   const Bytes bytes = publish<control::StepGrantPubSubType>(grant);
   EXPECT_EQ(Decoder(library_, "maglev::control::StepGrant").decode(bytes),
-            (std::vector<Value>{std::uint64_t{9}, std::int64_t{640}, std::int64_t{1000}, false, false,
-                                std::int64_t{0}, true, std::string("plant failed")}));
+            (std::vector<Value>{std::uint64_t{9}, std::int64_t{640}, std::int64_t{1000}, false,
+                                false, std::int64_t{0}, true, std::string("plant failed")}));
 }
 
 }  // namespace

@@ -15,8 +15,10 @@ struct Written {
 TEST(StepOrder, WritesByStepThenTopicWhateverTheArrivalOrder) {
   StepOrder order({1, 2}, 3);  // topic 0 every step, topic 1 every 2 steps
   std::vector<Written> written;
-  const auto emit = [&](std::size_t t, std::uint64_t step, std::int64_t, std::span<const std::uint8_t>,
-                        std::uint64_t) { written.push_back({t, step}); };
+  const auto emit = [&](std::size_t t, std::uint64_t step, std::int64_t,
+                        std::span<const std::uint8_t>, std::uint64_t) {
+    written.push_back({t, step});
+  };
   order.push(1, 0, 0, {1}, 0);
   order.drain(emit);
   EXPECT_TRUE(written.empty());  // topic 0 has nothing yet
@@ -30,7 +32,8 @@ TEST(StepOrder, WritesByStepThenTopicWhateverTheArrivalOrder) {
   order.push(1, 2, 0, {1}, 0);
   order.drain(emit);
   ASSERT_EQ(written.size(), 6u);
-  const std::vector<std::pair<std::size_t, std::uint64_t>> expected = {{0, 0}, {1, 0}, {0, 1}, {0, 2}, {1, 2}, {0, 3}};
+  const std::vector<std::pair<std::size_t, std::uint64_t>> expected = {{0, 0}, {1, 0}, {0, 1},
+                                                                       {0, 2}, {1, 2}, {0, 3}};
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(written[i].topic, expected[i].first) << i;
     EXPECT_EQ(written[i].step, expected[i].second) << i;

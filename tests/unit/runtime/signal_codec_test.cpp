@@ -15,7 +15,8 @@ TEST(SignalCodec, TableMatchesTheSignalVariant) {
 }
 
 template <class T>
-T round_trip(const T& value, const Stamp& stamp, Stamp& decoded_stamp, std::vector<std::uint8_t>& bytes) {
+T round_trip(const T& value, const Stamp& stamp, Stamp& decoded_stamp,
+             std::vector<std::uint8_t>& bytes) {
   const SignalCodec& codec = codec_for<T>();
   auto sample = codec.make_sample();
   codec.encode(stamp, value, sample.get());
@@ -90,8 +91,8 @@ TEST(SignalCodec, SameValueSameBytes) {
 }
 
 TEST(CommandLine, ParsesOptionsFlagsAndPositionals) {
-  const char* argv[] = {"prog", "--scenario", "a.pbtxt", "--fused", "--run-id=12", "pos",
-                        "--skip", "x", "--skip", "y"};
+  const char* argv[] = {"prog", "--scenario", "a.pbtxt", "--fused", "--run-id=12",
+                        "pos",  "--skip",     "x",       "--skip",  "y"};
   const CommandLine args(10, const_cast<char**>(argv), {"scenario", "run-id"}, {"fused"}, {"skip"});
   EXPECT_EQ(args.required("scenario"), "a.pbtxt");
   EXPECT_TRUE(args.flag("fused"));

@@ -27,8 +27,8 @@ namespace maglev {
 enum class Feedthrough { kDirect, kNone };
 
 struct PortDecl {
-  std::string topic;          // the DDS topic this port is bound to
-  std::size_t signal_index;   // alternative of maglev::Signal
+  std::string topic;                               // the DDS topic this port is bound to
+  std::size_t signal_index;                        // alternative of maglev::Signal
   Feedthrough feedthrough = Feedthrough::kDirect;  // inputs only
 };
 
@@ -43,9 +43,9 @@ struct OutputPort {
 };
 
 struct StepContext {
-  std::uint64_t step = 0;        // base-step index k
-  std::int64_t time_ns = 0;      // t_k
-  std::int64_t period_ns = 0;    // the component's period (its step length)
+  std::uint64_t step = 0;      // base-step index k
+  std::int64_t time_ns = 0;    // t_k
+  std::int64_t period_ns = 0;  // the component's period (its step length)
   double time_s() const { return static_cast<double>(time_ns) * 1e-9; }
   double period_s() const { return static_cast<double>(period_ns) * 1e-9; }
 };

@@ -17,15 +17,16 @@ constexpr std::uint64_t splitmix64(std::uint64_t& state) {
 
 // Seed of one random stream, derived from the scenario seed, a stream name (the participant)
 // and an index (the sensor), so every stream is independent and reproducible.
-std::uint64_t derive_seed(std::uint64_t scenario_seed, std::string_view stream, std::uint64_t index);
+std::uint64_t derive_seed(std::uint64_t scenario_seed, std::string_view stream,
+                          std::uint64_t index);
 
 // xoshiro256** (Blackman & Vigna), with uniform and standard normal draws.
 class Random {
  public:
   explicit Random(std::uint64_t seed);
   std::uint64_t next_u64();
-  double uniform();   // [0, 1), 53 random bits
-  double normal();    // standard normal, Marsaglia's polar method
+  double uniform();  // [0, 1), 53 random bits
+  double normal();   // standard normal, Marsaglia's polar method
 
  private:
   std::uint64_t s_[4];

@@ -5,10 +5,9 @@
 // run, the fused run and a recording give the same numbers from the same samples.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "maglev/core/signals.hpp"
 
@@ -18,16 +17,16 @@ namespace maglev {
 struct TransientMetrics {
   double reference = 0.0;
   double final_value = 0.0;
-  double peak_deviation = 0.0;   // max |x − reference|, signed as the excursion
+  double peak_deviation = 0.0;  // max |x − reference|, signed as the excursion
   double peak_time_s = 0.0;
-  double overshoot_pct = 0.0;    // after the peak, swing past the final value, % of |peak − final|
-  double rms_deviation = 0.0;    // RMS of x − reference
+  double overshoot_pct = 0.0;  // after the peak, swing past the final value, % of |peak − final|
+  double rms_deviation = 0.0;  // RMS of x − reference
   // 2 % settling: the band is 2 % of max |x − final|. The transient runs from the first to the
   // last sample outside the band; settling_time_s is its length, settled_at_s its end.
   double settling_time_s = 0.0;
   double settled_at_s = 0.0;
-  bool excited = false;          // false: the coordinate never moved measurably
-  bool settled = true;           // false: it left the band within the last 10 % of the run
+  bool excited = false;  // false: the coordinate never moved measurably
+  bool settled = true;   // false: it left the band within the last 10 % of the run
 };
 
 TransientMetrics analyze_transient(std::span<const double> time_s, std::span<const double> x,

@@ -18,23 +18,23 @@ using PoleFlags = std::array<std::uint32_t, kPoles>;
 // Disturbances on the bogie: the f_dz, f_dα, f_dβ inputs of seed 000 Eq. (5), plus downward
 // loads on single poles (mapped onto the three DOF by N, Eq. (9)).
 struct BogieDisturbance {
-  double force_z_n = 0.0;       // positive up
+  double force_z_n = 0.0;  // positive up
   double torque_alpha_nm = 0.0;
   double torque_beta_nm = 0.0;
-  PoleArray pole_load_n{};      // positive down
+  PoleArray pole_load_n{};  // positive down
 };
 
 // True state of the bogie and what the plant computes from it.
 struct BogieTruth {
-  double z_m = 0.0;             // centre gap
-  double alpha_rad = 0.0;       // pitch
-  double beta_rad = 0.0;        // roll
+  double z_m = 0.0;        // centre gap
+  double alpha_rad = 0.0;  // pitch
+  double beta_rad = 0.0;   // roll
   double z_rate_m_s = 0.0;
   double alpha_rate_rad_s = 0.0;
   double beta_rate_rad_s = 0.0;
-  PoleArray pole_gap_m{};       // seed 000 Eq. (10)
-  PoleArray pole_force_n{};     // permanent-magnet force per pole
-  PoleArray coil_force_n{};     // damping-coil force per pole
+  PoleArray pole_gap_m{};    // seed 000 Eq. (10)
+  PoleArray pole_force_n{};  // permanent-magnet force per pole
+  PoleArray coil_force_n{};  // damping-coil force per pole
   BogieDisturbance disturbance;
 };
 
@@ -97,9 +97,9 @@ struct FieldReadings {
 inline constexpr std::int16_t kPwmFullScale = 4096;  // signed 12-bit duty: −4096 … 4096
 
 namespace pwm_status {
-inline constexpr std::uint32_t kClamped = 1;     // a duty was outside ±4096 and was clamped
-inline constexpr std::uint32_t kNotFinite = 2;   // NaN/inf command replaced by 0
-inline constexpr std::uint32_t kSafeState = 4;   // zero duties: the safe state (stop, timeout)
+inline constexpr std::uint32_t kClamped = 1;    // a duty was outside ±4096 and was clamped
+inline constexpr std::uint32_t kNotFinite = 2;  // NaN/inf command replaced by 0
+inline constexpr std::uint32_t kSafeState = 4;  // zero duties: the safe state (stop, timeout)
 }  // namespace pwm_status
 
 // H-bridge PWM duties, in the model's solenoid order.

@@ -26,7 +26,7 @@ namespace maglev {
 struct StepEngineConfig {
   std::int64_t base_step_ns = 0;
   std::uint32_t period_steps = 1;
-  std::int64_t final_step = 0;                      // last base step of the run
+  std::int64_t final_step = 0;                        // last base step of the run
   std::vector<std::uint32_t> input_producer_periods;  // one per input port
   // Real time: when an input's sample for a step never comes (a rig record lost on the
   // line), skip ahead to the next step that has one instead of failing. Counted.
@@ -41,8 +41,8 @@ class ProtocolError : public std::runtime_error {
 
 class StepEngine {
  public:
-  using PublishFn = std::function<void(std::size_t output_index, const StepContext& ctx,
-                                       const Signal& value)>;
+  using PublishFn =
+      std::function<void(std::size_t output_index, const StepContext& ctx, const Signal& value)>;
 
   StepEngine(Component& component, StepEngineConfig config, PublishFn publish);
 

@@ -12,4 +12,6 @@ inline constexpr const char* kMaggyTruth = "maggy/truth";
 inline constexpr const char* kMaggyField = "maggy/field";          // simulated sensors or the rig
 inline constexpr const char* kMaggyPwm = "maggy/pwm_command";      // the controller's duties
 inline constexpr const char* kMaggyCurrent = "maggy/solenoid_current";
+// The duties the rig's firmware reports as applied (published by the rig bridge).
+inline constexpr const char* kMaggyPwmApplied = "maggy/pwm_applied";
 }  // namespace maglev::topics

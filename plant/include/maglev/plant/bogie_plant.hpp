@@ -27,8 +27,8 @@ struct BogiePlantConfig {
   BogieConvention convention = BogieConvention::kPhysical;
   ForceLaw force_law = ForceLaw::kNonlinear;
   DampingCoilParameters coils;
-  int substeps = 1;                        // RK4 steps per plant period
-  double paper_reference_gap_m = 0.027;    // paper_eq20: the gap its figures start from (27 mm)
+  int substeps = 1;                      // RK4 steps per plant period
+  double paper_reference_gap_m = 0.027;  // paper_eq20: the gap its figures start from (27 mm)
   BogieInitialOffset initial;
   std::vector<DisturbanceEvent> disturbances;
 };

@@ -22,7 +22,7 @@ using WaveShape = maglev::WaveShape;
 
 struct DisturbanceEvent {
   DisturbanceTarget target = DisturbanceTarget::kForceZ;
-  int pole = 0;               // 0..3, for kPoleLoad
+  int pole = 0;  // 0..3, for kPoleLoad
   WaveShape shape = WaveShape::kStep;
   std::int64_t start_ns = 0;
   std::int64_t duration_ns = 0;

@@ -11,14 +11,14 @@
 namespace maglev::sensors {
 
 struct GapSensorParameters {
-  double noise_std_m = 0.0;                // white Gaussian noise, standard deviation
-  double bias_m = 0.0;                     // constant offset
-  double drift_std_m_per_sqrt_s = 0.0;     // random walk: std of the drift after 1 s
-  int quantization_bits = 0;               // 0: no quantisation; else 2^bits levels over the range
-  double range_min_m = 0.0;                // readings saturate (and are flagged) outside
+  double noise_std_m = 0.0;             // white Gaussian noise, standard deviation
+  double bias_m = 0.0;                  // constant offset
+  double drift_std_m_per_sqrt_s = 0.0;  // random walk: std of the drift after 1 s
+  int quantization_bits = 0;            // 0: no quantisation; else 2^bits levels over the range
+  double range_min_m = 0.0;             // readings saturate (and are flagged) outside
   double range_max_m = 0.060;
-  std::uint32_t latency_samples = 0;       // reading delayed by this many of the sensor's periods
-  double dropout_probability = 0.0;        // per sample: no fresh reading, last value held, flagged
+  std::uint32_t latency_samples = 0;  // reading delayed by this many of the sensor's periods
+  double dropout_probability = 0.0;   // per sample: no fresh reading, last value held, flagged
 };
 
 struct GapSample {

@@ -104,8 +104,7 @@ class MaggyModel {
 
   // η̇ = f(η, u): Newton–Euler Eq. (1) with gravity at the options' fidelity; `external`
   // (world frame, about the centre of mass) adds a disturbance to the magnetic wrench.
-  MagnetState::Vector derivatives(const MagnetState::Vector& x,
-                                  const SolenoidCurrents& currents_a,
+  MagnetState::Vector derivatives(const MagnetState::Vector& x, const SolenoidCurrents& currents_a,
                                   const Wrench* external = nullptr) const;
 
   // The state after `duration_s` at constant currents: `substeps` classical RK4 steps

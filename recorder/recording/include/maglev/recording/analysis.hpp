@@ -4,12 +4,11 @@
 
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "maglev/recording/recording.hpp"
 
@@ -33,7 +32,7 @@ struct FieldDifference {
 struct TopicDifference {
   std::string topic;
   std::uint64_t samples_compared = 0;
-  std::uint64_t only_in_a = 0;   // steps present in one recording only
+  std::uint64_t only_in_a = 0;  // steps present in one recording only
   std::uint64_t only_in_b = 0;
   std::optional<std::uint64_t> first_step;  // first step with any difference
   std::vector<FieldDifference> fields;      // every field, in declaration order

@@ -18,9 +18,9 @@ namespace maglev::recording {
 struct RecordedTopic {
   std::uint16_t channel_id = 0;
   std::string topic;
-  std::string type_name;     // the schema name: a fully qualified IDL type
-  std::string schema_text;   // the IDL the recording was made with
-  std::string producer;      // channel metadata
+  std::string type_name;    // the schema name: a fully qualified IDL type
+  std::string schema_text;  // the IDL the recording was made with
+  std::string producer;     // channel metadata
   std::uint32_t period_steps = 1;
   std::uint64_t message_count = 0;
 };
@@ -51,7 +51,8 @@ class Recording {
   const std::map<std::string, std::string>* end() const;
 
   // Every message in file order; `topic` is the message's topic.
-  void for_each(const std::function<void(const RecordedTopic& topic, const mcap::MessageView&)>& fn) const;
+  void for_each(
+      const std::function<void(const RecordedTopic& topic, const mcap::MessageView&)>& fn) const;
 
  private:
   Recording(std::filesystem::path path, mcap::Reader reader);

@@ -20,9 +20,9 @@ namespace maglev::recording {
 
 struct TopicInfo {
   std::string topic;
-  std::string type_name;        // fully qualified IDL name
-  std::string idl_file;         // the build's IDL file that defines it
-  std::string producer;         // participant name
+  std::string type_name;  // fully qualified IDL name
+  std::string idl_file;   // the build's IDL file that defines it
+  std::string producer;   // participant name
   std::uint32_t period_steps = 1;
 };
 
@@ -35,7 +35,7 @@ struct RecordingInfo {
   std::uint32_t domain_id = 0;
   std::int64_t base_step_ns = 0;
   std::int64_t total_steps = 0;
-  std::string mode;             // "distributed" or "fused"
+  std::string mode;  // "distributed" or "fused"
   std::vector<TopicInfo> topics;
 };
 

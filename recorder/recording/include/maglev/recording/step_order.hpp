@@ -14,8 +14,9 @@ namespace maglev::recording {
 
 class StepOrder {
  public:
-  using Emit = std::function<void(std::size_t topic, std::uint64_t step, std::int64_t sim_time_ns,
-                                  std::span<const std::uint8_t> cdr, std::uint64_t publish_time_ns)>;
+  using Emit =
+      std::function<void(std::size_t topic, std::uint64_t step, std::int64_t sim_time_ns,
+                         std::span<const std::uint8_t> cdr, std::uint64_t publish_time_ns)>;
 
   StepOrder(std::vector<std::uint32_t> topic_periods, std::int64_t final_step);
 

@@ -11,16 +11,16 @@ namespace maglev::amplifier {
 
 struct CoilParameters {
   double resistance_ohm = 1.0;
-  double inductance_h = 5.0e-3;   // τ = L/R = 5 ms
-  double supply_v = 24.0;         // |applied voltage| <= supply
-  double current_limit_a = 5.0;   // |current| <= limit
+  double inductance_h = 5.0e-3;  // τ = L/R = 5 ms
+  double supply_v = 24.0;        // |applied voltage| <= supply
+  double current_limit_a = 5.0;  // |current| <= limit
 };
 
 struct CoilStep {
-  double mean_current_a = 0.0;    // mean over the step: what the plant holds
-  double end_current_a = 0.0;     // at the end of the step: the coil's state
+  double mean_current_a = 0.0;  // mean over the step: what the plant holds
+  double end_current_a = 0.0;   // at the end of the step: the coil's state
   double applied_voltage_v = 0.0;
-  std::uint32_t status = 0;       // maglev::coil_status flags
+  std::uint32_t status = 0;  // maglev::coil_status flags
 };
 
 // L di/dt = v − R i, v constant over h:

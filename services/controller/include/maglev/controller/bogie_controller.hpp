@@ -15,14 +15,14 @@
 namespace maglev::controller {
 
 struct PidGains {
-  double kp = 0.0;                      // per unit of coordinate (N/m or N·m/rad)
+  double kp = 0.0;  // per unit of coordinate (N/m or N·m/rad)
   double ki = 0.0;
   double kd = 0.0;                      // N·s/m or N·m·s/rad
   double derivative_filter_s = 2.0e-3;  // first-order filter on the derivative
 };
 
 struct BogieControllerParameters {
-  double lever_a_m = 0.300;             // geometry for N2 (Eq. 13)
+  double lever_a_m = 0.300;  // geometry for N2 (Eq. 13)
   double lever_b_m = 0.185;
   PidGains z;
   PidGains alpha;
@@ -31,9 +31,9 @@ struct BogieControllerParameters {
   double setpoint_z_m = std::numeric_limits<double>::quiet_NaN();
   double setpoint_alpha_rad = 0.0;
   double setpoint_beta_rad = 0.0;
-  double force_per_amp_n_per_a = 40.0;  // k_f of the coils
-  double coil_resistance_ohm = 1.0;     // v = R·i (static coil model)
-  double voltage_limit_v = 24.0;        // commands are clamped to ±limit
+  double force_per_amp_n_per_a = 40.0;      // k_f of the coils
+  double coil_resistance_ohm = 1.0;         // v = R·i (static coil model)
+  double voltage_limit_v = 24.0;            // commands are clamped to ±limit
   std::uint32_t compute_delay_samples = 0;  // command published this many periods late
 };
 

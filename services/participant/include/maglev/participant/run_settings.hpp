@@ -4,8 +4,8 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <set>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "maglev/runtime/cli.hpp"
@@ -33,7 +33,8 @@ struct RunSettings {
 // Option names of RunSettings (for CommandLine).
 const std::set<std::string>& run_setting_options();
 
-RunSettings run_settings(const runtime::CommandLine& args, const maglev::scenario::Scenario& scenario);
+RunSettings run_settings(const runtime::CommandLine& args,
+                         const maglev::scenario::Scenario& scenario);
 
 // The scenario's plan as this run executes it: with the recorder when the run is recorded.
 scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,

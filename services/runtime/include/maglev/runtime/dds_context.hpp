@@ -4,10 +4,6 @@
 // reverse order, when it goes. Listeners passed in must outlive the context.
 
 #include <cstdint>
-#include <filesystem>
-#include <map>
-#include <string>
-
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -18,6 +14,9 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <filesystem>
+#include <map>
+#include <string>
 
 namespace maglev::runtime {
 

@@ -46,8 +46,8 @@ struct SessionOptions {
   std::uint32_t window_steps = 64;  // progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
-  bool real_time = false;          // steps paced by the wall clock (no report when blocked)
-  std::int64_t base_step_ns = 0;   // real time: to know each step's deadline
+  bool real_time = false;         // steps paced by the wall clock (no report when blocked)
+  std::int64_t base_step_ns = 0;  // real time: to know each step's deadline
 };
 
 // Destroy the DdsContext before the session: its entities' listener threads call into it.

@@ -27,7 +27,7 @@ struct HostOptions {
   std::filesystem::path qos_file;
   StepEngineConfig engine;
   std::vector<std::size_t> expected_readers;  // per output port: consumers named by the scenario
-  std::uint32_t window_steps = 64;            // the clock's window; progress is reported twice per window
+  std::uint32_t window_steps = 64;  // the clock's window; progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
   // The run is recorded with batches: hand every published sample to the recorder.
@@ -38,10 +38,10 @@ struct HostOptions {
 // Exit codes of participant processes (and of the clock).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailed = 1,       // this process met an error (model, protocol, DDS)
-  kExitAborted = 2,      // the run was aborted (another participant failed, or the clock)
-  kExitTimeout = 3,      // nobody started the run, or it stalled
-  kExitUsage = 4,        // bad command line or scenario
+  kExitFailed = 1,   // this process met an error (model, protocol, DDS)
+  kExitAborted = 2,  // the run was aborted (another participant failed, or the clock)
+  kExitTimeout = 3,  // nobody started the run, or it stalled
+  kExitUsage = 4,    // bad command line or scenario
   kExitInterrupted = 130,
 };
 

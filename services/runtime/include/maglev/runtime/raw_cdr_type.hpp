@@ -5,11 +5,10 @@
 // writers of the real type match it by name.
 
 #include <cstdint>
-#include <string>
-#include <vector>
-
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <string>
+#include <vector>
 
 #include "maglev/runtime/signal_codec.hpp"
 

@@ -3,11 +3,10 @@
 // place where model structs meet DDS types.
 
 #include <cstdint>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <memory>
 #include <string_view>
 #include <vector>
-
-#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "maglev/core/signals.hpp"
 
