@@ -1,5 +1,7 @@
 #include "model_cli.hpp"
 
+#include "maglev/core/parse_number.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <complex>
@@ -42,23 +44,16 @@ struct ParsedArgs {
 };
 
 double parse_double(const std::string& text, const std::string& option) {
-  double value = 0.0;
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value))
-    throw CliError("option " + option + ": expected a finite number, got '" + text + "'");
-  return value;
+  if (const auto value = maglev::parse_finite_double(text)) return *value;
+  throw CliError("option " + option + ": expected a finite number, got '" + text + "'");
 }
 
 int parse_int(const std::string& text, const std::string& option, int minimum) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || value < minimum)
+  const auto value = maglev::parse_int(text);
+  if (!value || *value < minimum)
     throw CliError("option " + option + ": expected an integer >= " + std::to_string(minimum) +
                    ", got '" + text + "'");
-  return value;
+  return *value;
 }
 
 std::vector<double> parse_list(const std::string& text, const std::string& option,

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "maglev/core/parse_number.hpp"
 #include "maglev/maggy_controller/design.hpp"
 
 #ifndef MAGLEV_VERSION
@@ -50,22 +51,16 @@ std::string usage() {
 }
 
 double parse_double(const std::string& text, const std::string& option) {
-  double value = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value))
-    throw CliError("option " + option + ": expected a finite number, got '" + text + "'");
-  return value;
+  if (const auto value = maglev::parse_finite_double(text)) return *value;
+  throw CliError("option " + option + ": expected a finite number, got '" + text + "'");
 }
 
 int parse_int(const std::string& text, const std::string& option, int minimum) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || value < minimum)
+  const auto value = maglev::parse_int(text);
+  if (!value || *value < minimum)
     throw CliError("option " + option + ": expected an integer >= " + std::to_string(minimum) +
                    ", got '" + text + "'");
-  return value;
+  return *value;
 }
 
 std::vector<double> parse_list(const std::string& text, const std::string& option,
@@ -135,14 +130,7 @@ Request parse(std::span<const std::string> args) {
       throw CliError("option --model: expected fast|accurate, got '" + *v + "'");
   }
   if (const auto v = get("--points")) r.model.points = parse_int(*v, "--points", 4);
-  if (const auto v = get("--bias-current")) {
-    const char* end = v->data() + v->size();
-    double bias = 0.0;
-    const auto [ptr, ec] = std::from_chars(v->data(), end, bias);
-    if (ec != std::errc() || ptr != end || !std::isfinite(bias))
-      throw CliError("option --bias-current: expected a finite number, got '" + *v + "'");
-    r.model.bias_current_a = bias;
-  }
+  if (const auto v = get("--bias-current")) r.model.bias_current_a = parse_double(*v, "--bias-current");
   if (const auto v = get("--inertia")) {
     if (*v == "seed")
       r.params.magnet.inertia_kg_m2 =
