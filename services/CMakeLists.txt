@@ -14,11 +14,18 @@ add_custom_command(OUTPUT ${MAGLEV_EMBEDDED_IDL}
           -P ${CMAKE_SOURCE_DIR}/cmake/embed_idl.cmake
   DEPENDS ${MAGLEV_IDL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_idl.cmake
   COMMENT "Embedding the IDL files" VERBATIM)
+# The version recordings and logs carry: `git describe` at build time, on every build.
+set(MAGLEV_VERSION_SOURCE ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_custom_target(maglev_version_source
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${MAGLEV_VERSION_SOURCE}
+          -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${MAGLEV_VERSION_SOURCE}
+  COMMENT "Version from git describe" VERBATIM)
 maglev_library(maglev_runtime ${CMAKE_CURRENT_SOURCE_DIR}/runtime
   DEPS maglev_core maglev_idl spdlog::spdlog fastrtps fastcdr Threads::Threads)
-target_sources(maglev_runtime PRIVATE ${MAGLEV_EMBEDDED_IDL})
-target_compile_definitions(maglev_runtime PRIVATE
-  MAGLEV_SOURCE_QOS_FILE="${MAGLEV_QOS_SOURCE}" MAGLEV_VERSION="${MAGLEV_GIT_DESCRIBE}")
+target_sources(maglev_runtime PRIVATE ${MAGLEV_EMBEDDED_IDL} ${MAGLEV_VERSION_SOURCE})
+add_dependencies(maglev_runtime maglev_version_source)
+target_compile_definitions(maglev_runtime PRIVATE MAGLEV_SOURCE_QOS_FILE="${MAGLEV_QOS_SOURCE}")
 
 # What every participant process shares (main, run settings).
 maglev_library(maglev_participant ${CMAKE_CURRENT_SOURCE_DIR}/participant

@@ -2,7 +2,7 @@
 //
 //   maglev-rec info FILE [--json]
 //   maglev-rec export FILE --topic T --csv OUT
-//   maglev-rec plot FILE --out PNG [--topic T --field F]...
+//   maglev-rec plot FILE --out PNG [--topic T --field F]... [--size WxH]
 //   maglev-rec summary FILE [--json]
 //   maglev-rec diff A B [--topic T]... [--tolerance X] [--json]
 //   maglev-rec recover IN OUT
@@ -17,8 +17,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
+#include "maglev/core/parse_number.hpp"
 #include "maglev/idl/decoder.hpp"
 #include "maglev/idl/error.hpp"
 #include "maglev/launcher/summary.hpp"
@@ -268,7 +270,8 @@ std::string gnuplot_quote(const std::string& text) {
 }
 
 int plot(const std::filesystem::path& file, const std::string& png,
-         const std::vector<std::string>& topics, const std::vector<std::string>& fields) {
+         const std::vector<std::string>& topics, const std::vector<std::string>& fields,
+         const std::optional<std::string>& size) {
   const auto recording = recording::Recording::open(file);
   std::vector<Panel> panels;
   if (topics.empty() && fields.empty()) {
@@ -327,8 +330,18 @@ int plot(const std::filesystem::path& file, const std::string& png,
     });
   }
   std::ostringstream script;
-  const int height = 260 * static_cast<int>(panels.size()) + 80;
-  script << "set terminal pngcairo noenhanced size 1200," << height << " font 'DejaVu Sans,10'\n"
+  int width = 1200;
+  int height = 260 * static_cast<int>(panels.size()) + 80;
+  if (size) {
+    const auto x = size->find('x');
+    const auto w = x == std::string::npos ? std::nullopt : maglev::parse_int(size->substr(0, x));
+    const auto h = x == std::string::npos ? std::nullopt : maglev::parse_int(size->substr(x + 1));
+    if (!w || !h || *w < 200 || *h < 150 || *w > 10000 || *h > 20000)
+      throw runtime::UsageError("--size: expected WIDTHxHEIGHT in pixels (e.g. 1000x1200), got '" + *size + "'");
+    width = *w;
+    height = *h;
+  }
+  script << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'DejaVu Sans,10'\n"
          << "set output " << gnuplot_quote(png) << "\n"
          << "set multiplot layout " << panels.size() << ",1 title "
          << gnuplot_quote(recording.run_value("scenario_name") + " — " + file.filename().string())
@@ -404,11 +417,13 @@ int diff(const std::filesystem::path& a, const std::filesystem::path& b,
   } else {
     for (const auto& problem : report.problems) print("! " + problem + "\n");
     for (const auto& t : report.topics) {
-      print(fmt::format(
-          "{}: {} samples compared{}{} — {}\n", t.topic, t.samples_compared,
-          t.only_in_a ? fmt::format(", {} only in A", t.only_in_a) : "",
-          t.only_in_b ? fmt::format(", {} only in B", t.only_in_b) : "",
-          t.equal() ? "equal" : fmt::format("differ from step {}", t.first_step.value_or(0))));
+      const std::string verdict =
+          t.equal()        ? std::string("equal")
+          : t.first_step ? fmt::format("differ from step {}", *t.first_step)
+                         : std::string("compared values equal, but the steps recorded differ");
+      print(fmt::format("{}: {} samples compared{}{} — {}\n", t.topic, t.samples_compared,
+                        t.only_in_a ? fmt::format(", {} only in A", t.only_in_a) : "",
+                        t.only_in_b ? fmt::format(", {} only in B", t.only_in_b) : "", verdict));
       for (const auto& f : t.fields)
         if (f.first_step || f.max_abs_difference > 0)
           print(fmt::format("    {:<32} max |Δ| {:.6g}{}\n", f.field, f.max_abs_difference,
@@ -444,14 +459,14 @@ int recover(const std::filesystem::path& in, const std::filesystem::path& out) {
 }
 
 int run(int argc, char** argv) {
-  const runtime::CommandLine args(argc, argv, {"topic", "csv", "out", "tolerance", "field"},
+  const runtime::CommandLine args(argc, argv, {"topic", "csv", "out", "tolerance", "field", "size"},
                                   {"json", "help"}, {"topic", "field"});
   const auto& words = args.positional();
   if (args.flag("help") || words.empty()) {
     std::fputs(
         "usage: maglev-rec info FILE [--json]\n"
         "       maglev-rec export FILE --topic T --csv OUT\n"
-        "       maglev-rec plot FILE --out PNG [--topic T --field F]...\n"
+        "       maglev-rec plot FILE --out PNG [--topic T --field F]... [--size WxH]\n"
         "       maglev-rec summary FILE [--json]\n"
         "       maglev-rec diff A B [--topic T]... [--tolerance X] [--json]\n"
         "       maglev-rec recover IN OUT\n",
@@ -476,7 +491,7 @@ int run(int argc, char** argv) {
   }
   if (command == "plot") {
     need(1);
-    return plot(words[1], args.required("out"), args.values("topic"), args.values("field"));
+    return plot(words[1], args.required("out"), args.values("topic"), args.values("field"), args.value("size"));
   }
   if (command == "summary") {
     need(1);

@@ -141,6 +141,20 @@ TEST(Lockstep, AModelErrorStopsTheRunAndIsNamed) {
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("process 'plant' failed"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("touched the rail"), std::string::npos) << r.err;
+  // The fused run says the same, writes its summary, and closes its recording saying why.
+  const auto fused = run_command(run_argv(file, test_domain(8), {"--fused", "--summary-json", dir.path("f.json").string(),
+                                                                 "--record", dir.path("f.mcap").string()}),
+                                 seconds(60));
+  EXPECT_EQ(fused.exit_code, 1) << fused.err;
+  const auto summary = read_json(dir.path("f.json"));
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["failed_participant"], "plant");
+  EXPECT_NE(summary["message"].get<std::string>().find("touched the rail"), std::string::npos);
+  const auto info = run_command({(bin_dir() / "maglev-rec").string(), "info", dir.path("f.mcap").string(), "--json"},
+                                seconds(30));
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_NE(nlohmann::json::parse(info.out)["end"]["reason"].get<std::string>().find("'plant' failed"),
+            std::string::npos);
 }
 
 TEST(Lockstep, InterruptStopsEveryProcessCleanly) {

@@ -213,6 +213,19 @@ TEST(Recording, PlotWritesAPng) {
   const std::string bytes = read_file(png);
   ASSERT_GT(bytes.size(), 10000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  const auto sized = dir.path("sized.png");
+  ASSERT_EQ(run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", sized.string(), "--size", "800x600"},
+                        seconds(60))
+                .exit_code,
+            0);
+  // PNG IHDR: width and height, big-endian, at bytes 16 and 20.
+  const std::string header = read_file(sized).substr(16, 8);
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned char>(header[at]) << 24) | (static_cast<unsigned char>(header[at + 1]) << 16) |
+           (static_cast<unsigned char>(header[at + 2]) << 8) | static_cast<unsigned char>(header[at + 3]);
+  };
+  EXPECT_EQ(be32(0), 800);
+  EXPECT_EQ(be32(4), 600);
   const auto custom = dir.path("custom.png");
   const auto c = run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", custom.string(), "--topic",
                               "bogie/coil_current", "--field", "current_a[0]", "--field", "voltage_v[0]"},

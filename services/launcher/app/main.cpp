@@ -296,6 +296,11 @@ int run(int argc, char** argv) {
     if (settings.record) fused.record_settings = settings;
     result = launcher::run_fused(loaded, fused);
     progress.finish();
+    if (result.value("status", "") == "failed") {
+      spdlog::error("run failed: {}", result.value("message", std::string()));
+      if (const auto path = args.value("summary-json")) write_json(*path, launcher::summary_json(result));
+      return ExitCode::kExitFailed;
+    }
   } else {
     for (const auto& skipped : args.values("skip")) loaded.plan.participant(skipped);  // must exist
     const auto bin = runtime::executable_dir();

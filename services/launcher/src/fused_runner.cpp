@@ -121,7 +121,22 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
     std::size_t phases = 0;
     for (const std::size_t p : plan.feedthrough_order) {
       members[p].engine->grant_through(grant);
-      phases += members[p].engine->run();
+      try {
+        phases += members[p].engine->run();
+      } catch (const std::exception& error) {
+        // As in a distributed run: the recording keeps every complete step and says why it
+        // ended; the result names the participant.
+        const std::string message = "participant '" + plan.participants[p].name + "' failed: " + error.what();
+        if (recorder) recorder->close(message, order->complete_through());
+        return {{"status", "failed"},
+                {"mode", "fused"},
+                {"scenario", loaded.scenario.name()},
+                {"run_id", options.run_id},
+                {"steps", plan.total_steps},
+                {"failed_participant", plan.participants[p].name},
+                {"failed_at_step", members[p].engine->completed_step() + 1},
+                {"message", message}};
+      }
     }
     if (phases == 0) {
       std::string waiting;

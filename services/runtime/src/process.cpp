@@ -64,8 +64,8 @@ std::filesystem::path default_qos_file() {
   return MAGLEV_SOURCE_QOS_FILE;
 }
 
-const char* software_version() {
-  return MAGLEV_VERSION;
-}
+const char* build_version();  // generated at build time (cmake/version.cmake)
+
+const char* software_version() { return build_version(); }
 
 }  // namespace maglev::runtime
