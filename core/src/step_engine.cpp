@@ -23,6 +23,7 @@ void StepEngine::push_input(std::size_t input_index, std::uint64_t step, Signal 
   InputQueue& queue = inputs_.at(input_index);
   const auto& port = component_.inputs()[input_index];
   const auto signed_step = static_cast<std::int64_t>(step);
+  if (signed_step <= queue.last_pushed && !will_read(queue, step)) return;  // never needed
   if (signed_step <= queue.last_pushed)
     throw ProtocolError("input '" + port.topic + "': sample for step " + std::to_string(step) +
                         " after step " + std::to_string(queue.last_pushed));
@@ -36,6 +37,16 @@ void StepEngine::push_input(std::size_t input_index, std::uint64_t step, Signal 
                         std::string(signal_name(value.index())));
   queue.last_pushed = signed_step;
   queue.samples.emplace_back(step, std::move(value));
+}
+
+bool StepEngine::will_read(const InputQueue& queue, std::uint64_t step) const {
+  // Read at consumer step k iff floor(k / P_j)·P_j == step, i.e. some multiple of P in
+  // [step, step + P_j) that is not behind the engine.
+  const std::uint64_t period = config_.period_steps;
+  const std::uint64_t from = std::max<std::uint64_t>(step, static_cast<std::uint64_t>(next_step_));
+  const std::uint64_t first_read = (from + period - 1) / period * period;
+  return first_read < step + queue.producer_period &&
+         static_cast<std::int64_t>(first_read) <= config_.final_step;
 }
 
 void StepEngine::grant_through(std::int64_t step) {

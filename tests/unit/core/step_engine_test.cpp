@@ -153,6 +153,33 @@ class Silent final : public Component {
   void output(const StepContext&, const InputFrame&, OutputFrame&) override {}
 };
 
+TEST(StepEngine, ASampleItNeverReadsMayComeLate) {
+  // Consumer period 5 on a producer of period 1 reads samples 0, 5, 10: the rig bridge sends
+  // sample 5 before 1..4 (the freshest record of a burst first).
+  Probe probe(true);
+  std::vector<double> inputs;
+  StepEngine engine(probe, {1, 5, 14, {1}}, [&](std::size_t, const StepContext&, const Signal& v) {
+    inputs.push_back(std::get<CoilVoltages>(v).voltage_v[2]);
+  });
+  engine.grant_through(14);
+  engine.push_input(0, 0, reading(100));
+  engine.push_input(0, 5, reading(105));
+  for (std::uint64_t late = 1; late < 5; ++late)
+    EXPECT_NO_THROW(engine.push_input(0, late, reading(1)));
+  engine.run();
+  EXPECT_NO_THROW(engine.push_input(0, 6, reading(1)));  // in order, unread: queued and passed over
+  engine.push_input(0, 10, reading(110));
+  EXPECT_NO_THROW(engine.push_input(0, 9, reading(1)));  // late, never read
+  engine.run();
+  EXPECT_EQ(inputs, (std::vector<double>{100, 105, 110}));
+  // A sample it does read must not come late.
+  Probe strict(true);
+  StepEngine second(strict, {1, 5, 14, {1}}, [](std::size_t, const StepContext&, const Signal&) {});
+  second.push_input(0, 6, reading(1));
+  EXPECT_THROW(second.push_input(0, 5, reading(1)), ProtocolError);
+  EXPECT_THROW(second.push_input(0, 0, reading(1)), ProtocolError);
+}
+
 TEST(StepEngine, AnOutputThatIsNotSetIsAnError) {
   Silent silent;
   StepEngine engine(silent, {1, 1, 0, {}}, [](std::size_t, const StepContext&, const Signal&) {});

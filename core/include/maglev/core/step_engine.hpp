@@ -10,7 +10,10 @@
 // * Step k may start only when k <= the granted step (the clock's flow control).
 // * After advance(k) every step <= min(k + P − 1, final) is complete.
 // Inputs are matched by step index, never by arrival order, which is what makes a run
-// independent of scheduling.
+// independent of scheduling. A producer's samples come in step order, except that a sample
+// this component will never read (its step falls between the steps the component samples)
+// may come after a later one and is then dropped: the rig bridge sends the freshest record
+// of a burst first, so that a slower controller gets the one it reads without waiting.
 
 #include <cstdint>
 #include <deque>
@@ -69,6 +72,9 @@ class StepEngine {
     std::int64_t last_pushed = -1;
   };
 
+  // Whether a step (or a later one) of this component will still read input j's sample of
+  // producer step `step`.
+  bool will_read(const InputQueue& queue, std::uint64_t step) const;
   // The sample of input j for consumer step k, or nullptr while it has not arrived.
   const Signal* input_at(std::size_t j, std::uint64_t k);
   bool gather(std::uint64_t k, bool feedthrough_only);
