@@ -1,6 +1,11 @@
 # Benchmarks (figures recorded in docs/benchmarks.md). Each has a cheap smoke run in the tests.
+add_library(maglev_bench_support STATIC support/bench_support.cpp)
+target_include_directories(maglev_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(maglev_bench_support PUBLIC maglev_launcher maglev_runtime nlohmann_json::nlohmann_json fmt::fmt)
+maglev_warnings(maglev_bench_support)
+
 add_executable(maglev-bench-lockstep lockstep_bench.cpp)
-target_link_libraries(maglev-bench-lockstep PRIVATE maglev_launcher maglev_runtime fmt::fmt)
+target_link_libraries(maglev-bench-lockstep PRIVATE maglev_bench_support maglev_launcher maglev_runtime fmt::fmt)
 target_compile_definitions(maglev-bench-lockstep PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 maglev_warnings(maglev-bench-lockstep)
 add_test(NAME bench_lockstep_smoke COMMAND maglev-bench-lockstep --smoke --domain 211)

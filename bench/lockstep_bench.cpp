@@ -30,6 +30,7 @@
 #include <sstream>
 #include <thread>
 
+#include "bench_support.hpp"
 #include "maglev/launcher/child_process.hpp"
 #include "maglev/runtime/cli.hpp"
 #include "maglev/runtime/dds_context.hpp"
@@ -37,6 +38,9 @@
 #include "maglev_bogiePubSubTypes.h"
 
 namespace {
+
+using maglev::bench::replace_field;
+using maglev::bench::run_scenario;
 
 using namespace maglev;
 using namespace eprosima::fastdds::dds;
@@ -191,56 +195,6 @@ PingResult run_ping(std::uint32_t domain, std::size_t pings) {
   result.mean_rtt_us =
       std::accumulate(rtts.begin(), rtts.end(), 0.0) / static_cast<double>(rtts.size());
   return result;
-}
-
-// Runs maglev-run on a variant of the bench scenario; returns its summary JSON.
-nlohmann::json run_scenario(const std::string& text, const std::string& label, bool fused,
-                            std::uint32_t domain, const std::vector<std::string>& extra = {}) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const auto scenario = dir / fmt::format("maglev-bench-{}-{}.pbtxt", getpid(), label);
-  const auto summary = dir / fmt::format("maglev-bench-{}-{}.json", getpid(), label);
-  std::ofstream(scenario) << text;
-  std::vector<std::string> argv = {(runtime::executable_dir() / "maglev-run").string(),
-                                   scenario.string(),
-                                   "--summary-json",
-                                   summary.string(),
-                                   "--domain",
-                                   std::to_string(domain)};
-  if (fused) argv.push_back("--fused");
-  argv.insert(argv.end(), extra.begin(), extra.end());
-  launcher::ChildProcess run(label, argv);
-  // The child's output is not needed; drain it so it never blocks on a full pipe.
-  std::thread drain_out([fd = run.stdout_fd()] {
-    char b[4096];
-    while (read(fd, b, sizeof b) > 0) {
-    }
-  });
-  std::thread drain_err([fd = run.stderr_fd()] {
-    char b[4096];
-    while (read(fd, b, sizeof b) > 0) {
-    }
-  });
-  int status = 0;
-  waitpid(run.pid(), &status, 0);
-  run.set_exited(status);
-  drain_out.join();
-  drain_err.join();
-  std::ifstream in(summary);
-  if (run.exit_code() != 0 || !in)
-    throw std::runtime_error("maglev-run " + label + " failed (" + run.describe_exit() + ")");
-  nlohmann::json result = nlohmann::json::parse(in);
-  std::filesystem::remove(scenario);
-  std::filesystem::remove(summary);
-  return result;
-}
-
-std::string replace_field(std::string text, const std::string& field, const std::string& value) {
-  const auto at = text.find(field + ":");
-  if (at == std::string::npos && field == "window_steps")
-    return text + "\nlockstep { window_steps: " + value + " }\n";
-  if (at == std::string::npos) throw std::runtime_error("bench scenario has no " + field);
-  const auto end = text.find_first_of("\n#", at);
-  return text.replace(at, end - at, field + ": " + value + " ");
 }
 
 }  // namespace
