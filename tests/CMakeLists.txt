@@ -32,6 +32,7 @@ target_compile_definitions(maglev_test_process PRIVATE MAGLEV_BIN_DIR="${CMAKE_B
   MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 maglev_warnings(maglev_test_process)
 
+# Extra arguments are further CTest properties of every case (e.g. RUN_SERIAL TRUE).
 function(maglev_integration_test name source)
   add_executable(${name} ${source})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
@@ -39,7 +40,7 @@ function(maglev_integration_test name source)
   maglev_warnings(${name})
   # One CTest entry per test case, so cases can run in parallel and fail one by one.
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS integration TIMEOUT 300)
+    PROPERTIES LABELS integration TIMEOUT 300 ${ARGN})
 endfunction()
 include(GoogleTest)
 maglev_integration_test(integration_lockstep integration/lockstep_test.cpp)
@@ -47,4 +48,9 @@ maglev_integration_test(integration_recording integration/recording_test.cpp)
 target_link_libraries(integration_recording PRIVATE maglev_mcap)
 maglev_unit_test(unit_recording recording LIBS maglev_recording)
 maglev_integration_test(integration_maggy integration/maggy_test.cpp)
+maglev_unit_test(unit_rig rig LIBS maglev_rig maglev_rig_emulator maglev_rig_io maglev_maggy_controller)
+# Real time against the emulated rig: run alone, so the rest of the suite does not load the
+# two cores while the emulator keeps its 5 kHz.
+maglev_integration_test(integration_rig integration/rig_test.cpp RUN_SERIAL TRUE)
+target_link_libraries(integration_rig PRIVATE maglev_core)
 maglev_integration_test(integration_reproduction integration/reproduction_test.cpp)

@@ -5,10 +5,10 @@
 //
 // Exit codes: 0 run complete, 1 a participant failed, 3 timeout (who is missing is named),
 // 4 bad usage or scenario, 130 interrupted.
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <fstream>
-
-#include <spdlog/spdlog.h>
 
 #include "maglev/clock/lockstep_clock.hpp"
 #include "maglev/participant/guarded_main.hpp"
@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   using namespace maglev;
   return participant::guarded_main("maglev-clock", [&]() -> int {
     auto options = participant::run_setting_options();
-    options.insert({"scenario", "ready-timeout", "stall-timeout", "result-json",
-                    "progress-interval"});
+    options.insert(
+        {"scenario", "ready-timeout", "stall-timeout", "result-json", "progress-interval"});
     const runtime::CommandLine args(argc, argv, options, {"machine-progress"});
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
@@ -34,8 +34,10 @@ int main(int argc, char** argv) {
     clock.domain_id = settings.domain_id;
     clock.run_id = settings.run_id;
     clock.qos_file = settings.qos_file;
-    for (const auto& p : participant::effective_plan(loaded, settings).participants)
+    for (const auto& p : participant::effective_plan(loaded, settings).participants) {
       clock.participants.push_back(p.name);
+      if (p.kind == "rig_bridge") clock.rig_drives_steps = true;
+    }
     clock.base_step_ns = loaded.plan.base_step_ns;
     clock.final_step = loaded.plan.total_steps - 1;
     clock.window_steps = lockstep.window_steps;

@@ -1,16 +1,16 @@
 #include "maglev/clock/lockstep_clock.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
 #include <mutex>
 #include <set>
 #include <thread>
-#include <atomic>
-
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <spdlog/spdlog.h>
 
 #include "maglev/core/digest.hpp"
 #include "maglev/core/run_metrics.hpp"
@@ -51,8 +51,9 @@ class Clock final : public DataReaderListener {
                     TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
         runtime::kControlWriterProfile);
     status_reader_ = dds_->create_reader(
-        dds_->topic(runtime::kStatusTopic,
-                    TypeSupport(std::make_unique<control::ParticipantStatusPubSubType>().release())),
+        dds_->topic(
+            runtime::kStatusTopic,
+            TypeSupport(std::make_unique<control::ParticipantStatusPubSubType>().release())),
         runtime::kControlReaderProfile, this,
         StatusMask::data_available() << StatusMask::liveliness_changed());
   }
@@ -147,25 +148,28 @@ class Clock final : public DataReaderListener {
     }
     std::string text;
     if (!missing.empty()) text += "never started: " + missing;
-    if (!waiting.empty()) text += (text.empty() ? "" : "; ") + std::string("not connected: ") + waiting;
+    if (!waiting.empty())
+      text += (text.empty() ? "" : "; ") + std::string("not connected: ") + waiting;
     return text;
   }
 
   void print_progress(std::int64_t step, double wall_s) const {
     const std::int64_t total = options_.final_step + 1;
-    const double sim_s = static_cast<double>(step + 1) * static_cast<double>(options_.base_step_ns) * 1e-9;
+    const double sim_s =
+        static_cast<double>(step + 1) * static_cast<double>(options_.base_step_ns) * 1e-9;
     const double steps_per_s = wall_s > 0 ? static_cast<double>(step + 1) / wall_s : 0.0;
     const double rtf = wall_s > 0 ? sim_s / wall_s : 0.0;
     if (options_.on_progress) {
-      nlohmann::json line = {{"step", step + 1}, {"total", total}, {"sim_time_s", sim_s},
-                             {"wall_time_s", wall_s}, {"steps_per_s", steps_per_s},
-                             {"real_time_factor", rtf}};
+      nlohmann::json line = {{"step", step + 1},           {"total", total},
+                             {"sim_time_s", sim_s},        {"wall_time_s", wall_s},
+                             {"steps_per_s", steps_per_s}, {"real_time_factor", rtf}};
       if (options_.real_time) line["pacing"] = pacing_json_locked();
       options_.on_progress(line);
     } else {
       spdlog::info("step {}/{} ({:.0f} %), sim {:.3f} s, {:.0f} steps/s, {:.2f}x real time",
-                   step + 1, total, 100.0 * static_cast<double>(step + 1) / static_cast<double>(total),
-                   sim_s, steps_per_s, rtf);
+                   step + 1, total,
+                   100.0 * static_cast<double>(step + 1) / static_cast<double>(total), sim_s,
+                   steps_per_s, rtf);
     }
   }
 
@@ -175,7 +179,8 @@ class Clock final : public DataReaderListener {
     for (std::int64_t k = 0; k <= options_.final_step && !stop_pacing_.load(); ++k) {
       const auto deadline = pacing_start_ + k * h;
       std::this_thread::sleep_until(deadline);
-      const double late_us = std::chrono::duration<double, std::micro>(SteadyClock::now() - deadline).count();
+      const double late_us =
+          std::chrono::duration<double, std::micro>(SteadyClock::now() - deadline).count();
       const std::lock_guard lock(mutex_);
       if (stop_pacing_.load()) return;
       pacing_lateness_us_.push_back(late_us);
@@ -189,12 +194,26 @@ class Clock final : public DataReaderListener {
     if (pacing_lateness_us_.empty()) return nlohmann::json::object();
     std::vector<double> sorted = pacing_lateness_us_;
     std::sort(sorted.begin(), sorted.end());
-    const auto at = [&](double q) { return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+    const auto at = [&](double q) {
+      return sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+    };
     return {{"grants", sorted.size()},
             {"jitter_p50_us", at(0.5)},
             {"jitter_p99_us", at(0.99)},
             {"jitter_max_us", sorted.back()},
             {"overruns", pacing_overruns_}};
+  }
+
+  // With the rig driving: the bridge's account of the records' arrival (its DONE summary).
+  nlohmann::json rig_pacing_locked() const {
+    for (const auto& [name, record] : table_) {
+      if (record.summary_json.empty()) continue;
+      const auto summary = nlohmann::json::parse(record.summary_json, nullptr, false);
+      if (summary.is_discarded() || !summary.contains("rig")) continue;
+      for (const auto& [bridge, rig] : summary["rig"].items())
+        if (rig.contains("pacing")) return rig["pacing"];
+    }
+    return nlohmann::json::object();
   }
 
   ClockOptions options_;
@@ -218,7 +237,8 @@ int Clock::run(nlohmann::json& result) {
   const auto seconds_since = [](SteadyClock::time_point t) {
     return std::chrono::duration<double>(SteadyClock::now() - t).count();
   };
-  result = {{"scenario", options_.scenario_name}, {"run_id", options_.run_id},
+  result = {{"scenario", options_.scenario_name},
+            {"run_id", options_.run_id},
             {"steps", options_.final_step + 1},
             {"sim_time_s", static_cast<double>(options_.final_step + 1) *
                                static_cast<double>(options_.base_step_ns) * 1e-9}};
@@ -233,7 +253,8 @@ int Clock::run(nlohmann::json& result) {
     if (all_ready) break;
     for (const auto& [name, record] : table_)
       if (record.state == control::FAILED) {
-        abort_locked("participant '" + name + "' failed before the start: " + record.detail, result);
+        abort_locked("participant '" + name + "' failed before the start: " + record.detail,
+                     result);
         result["failed_participant"] = name;
         return ExitCode::kExitFailed;
       }
@@ -264,7 +285,14 @@ int Clock::run(nlohmann::json& result) {
   const auto run_started = SteadyClock::now();
   running_ = true;
   std::thread pacer;
-  if (options_.real_time) {
+  if (options_.real_time && options_.rig_drives_steps) {
+    // Everything granted up front; no start time, so nobody measures lateness against a
+    // clock the rig does not follow (the bridge measures the rig's timing instead).
+    spdlog::info("the rig's sample clock drives the steps: all {} steps granted",
+                 options_.final_step + 1);
+    granted_ = options_.final_step;
+    publish_grant_locked(options_.final_step, false, false, "");
+  } else if (options_.real_time) {
     // Step 0 a little ahead, so that every participant has the start time before it is due.
     const auto lead = std::chrono::milliseconds(50);
     pacing_start_ = SteadyClock::now() + lead;
@@ -310,7 +338,8 @@ int Clock::run(nlohmann::json& result) {
       }
     }
     if (runtime::stop_requested()) {
-      abort_locked("clock interrupted at step " + std::to_string(min_completed_locked() + 1), result);
+      abort_locked("clock interrupted at step " + std::to_string(min_completed_locked() + 1),
+                   result);
       return ExitCode::kExitInterrupted;
     }
     const bool all_done = std::all_of(table_.begin(), table_.end(), [](const auto& entry) {
@@ -338,7 +367,9 @@ int Clock::run(nlohmann::json& result) {
   }
   const double wall_s = seconds_since(run_started);
   print_progress(options_.final_step, wall_s);
-  if (options_.real_time) result["realtime_clock"] = pacing_json_locked();
+  if (options_.real_time)
+    result["realtime_clock"] =
+        options_.rig_drives_steps ? rig_pacing_locked() : pacing_json_locked();
 
   // 3. Result: digests, partial summaries, and tell everyone to go.
   std::map<std::string, std::uint64_t> digests;
@@ -348,7 +379,8 @@ int Clock::run(nlohmann::json& result) {
     // Sinks (the recorder) publish nothing: the run digest is about what the run produced.
     if (record.samples > 0) digests[name] = record.digest;
     participants[name] = {{"digest", digest_hex(record.digest)}, {"samples", record.samples}};
-    if (!record.summary_json.empty()) partials.push_back(nlohmann::json::parse(record.summary_json));
+    if (!record.summary_json.empty())
+      partials.push_back(nlohmann::json::parse(record.summary_json));
   }
   publish_grant_locked(options_.final_step, true, false, "");
   lock.unlock();

@@ -28,17 +28,22 @@ std::unique_ptr<Component> instantiate(const Participant& participant, const Sce
     case Participant::kMaggyPlant:
       return std::make_unique<maggy::MaggyPlant>(to_maggy_plant_config(participant.maggy_plant()));
     case Participant::kFieldSensors:
-      return std::make_unique<field_sensors::FieldSensorArray>(
-          to_field_sensor_array_config(participant.field_sensors(), scenario_seed, participant.name()));
+      return std::make_unique<field_sensors::FieldSensorArray>(to_field_sensor_array_config(
+          participant.field_sensors(), scenario_seed, participant.name()));
     case Participant::kHbridgeAmplifier:
-      return std::make_unique<hbridge::HBridgeAmplifier>(to_hbridge_config(participant.hbridge_amplifier()));
+      return std::make_unique<hbridge::HBridgeAmplifier>(
+          to_hbridge_config(participant.hbridge_amplifier()));
     case Participant::kMaggyController:
       return std::make_unique<maggy_controller::MaggyController>(
           to_maggy_controller_config(participant.maggy_controller()));
+    case Participant::kRigBridge:
+      // Ports only: the bridge is the maglev-rig-bridge process (it throws if stepped).
+      return std::make_unique<rig::RigBridgePorts>(to_rig_bridge_config(participant.rig_bridge()));
     case Participant::kReplay: {
       recording::ReplayConfig config;
       config.file = participant.replay().file();
-      config.topics.assign(participant.replay().topic().begin(), participant.replay().topic().end());
+      config.topics.assign(participant.replay().topic().begin(),
+                           participant.replay().topic().end());
       config.period_steps = participant.period_steps();
       config.base_step_ns = to_ns(scenario.base_step_s());
       config.run_id = scenario.run_id();
@@ -72,6 +77,8 @@ std::string_view component_kind(const Participant& participant) {
       return "hbridge_amplifier";
     case Participant::kMaggyController:
       return "maggy_controller";
+    case Participant::kRigBridge:
+      return "rig_bridge";
     case Participant::COMPONENT_NOT_SET:
       break;
   }
@@ -84,6 +91,7 @@ std::string_view executable_for_kind(std::string_view kind) {
   if (kind == "coil_amplifier" || kind == "hbridge_amplifier") return "maglev-amplifier";
   if (kind == "bogie_controller" || kind == "maggy_controller") return "maglev-controller";
   if (kind == "replay") return "maglev-replay";
+  if (kind == "rig_bridge") return "maglev-rig-bridge";
   return "";
 }
 

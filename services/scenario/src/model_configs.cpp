@@ -1,5 +1,6 @@
 #include "maglev/scenario/model_configs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -59,19 +60,32 @@ Waveform to_waveform(const Message& d) {
   Waveform wave;
   switch (d.shape_case()) {
     case Message::kStep:
-      wave = {WaveShape::kStep, seconds_to_ns(d.step().start_s()), 0, d.step().amplitude(), 0.0, 0.0};
+      wave = {
+          WaveShape::kStep, seconds_to_ns(d.step().start_s()), 0, d.step().amplitude(), 0.0, 0.0};
       break;
     case Message::kPulse:
-      wave = {WaveShape::kPulse, seconds_to_ns(d.pulse().start_s()), seconds_to_ns(d.pulse().duration_s()),
-              d.pulse().amplitude(), 0.0, 0.0};
+      wave = {WaveShape::kPulse,
+              seconds_to_ns(d.pulse().start_s()),
+              seconds_to_ns(d.pulse().duration_s()),
+              d.pulse().amplitude(),
+              0.0,
+              0.0};
       break;
     case Message::kRamp:
-      wave = {WaveShape::kRamp, seconds_to_ns(d.ramp().start_s()), seconds_to_ns(d.ramp().duration_s()),
-              d.ramp().amplitude(), 0.0, 0.0};
+      wave = {WaveShape::kRamp,
+              seconds_to_ns(d.ramp().start_s()),
+              seconds_to_ns(d.ramp().duration_s()),
+              d.ramp().amplitude(),
+              0.0,
+              0.0};
       break;
     case Message::kSine:
-      wave = {WaveShape::kSine, seconds_to_ns(d.sine().start_s()), seconds_to_ns(d.sine().duration_s()),
-              d.sine().amplitude(), d.sine().frequency_hz(), d.sine().phase_rad()};
+      wave = {WaveShape::kSine,
+              seconds_to_ns(d.sine().start_s()),
+              seconds_to_ns(d.sine().duration_s()),
+              d.sine().amplitude(),
+              d.sine().frequency_hz(),
+              d.sine().phase_rad()};
       break;
     case Message::SHAPE_NOT_SET:
       break;  // rejected by validation
@@ -203,29 +217,40 @@ controller::BogieControllerParameters to_controller_parameters(const BogieContro
 
 maggy::MaggyPlantConfig to_maggy_plant_config(const MaggyPlant& plant) {
   maggy::MaggyPlantConfig config;
-  config.params = plant.parameters() == MaggyPlant::V4 ? maggy::maggy_v4_parameters() : maggy::maggy_v2_parameters();
+  config.params = plant.parameters() == MaggyPlant::V4 ? maggy::maggy_v4_parameters()
+                                                       : maggy::maggy_v2_parameters();
   if (plant.inertia() == MaggyPlant::SEED_FORMULA)
     config.params.magnet.inertia_kg_m2 =
         maggy::seed_formula_inertia(config.params.magnet.mass_kg, config.params.magnet.radius_m);
-  config.options.fidelity = plant.fidelity() == MaggyPlant::SEED ? maggy::Fidelity::kSeed : maggy::Fidelity::kFull;
-  config.options.source_model = plant.model() == MaggyPlant::ACCURATE ? maggy::SourceModel::kAccurate
-                                                                      : maggy::SourceModel::kFast;
+  config.options.fidelity =
+      plant.fidelity() == MaggyPlant::SEED ? maggy::Fidelity::kSeed : maggy::Fidelity::kFull;
+  config.options.source_model = plant.model() == MaggyPlant::ACCURATE
+                                    ? maggy::SourceModel::kAccurate
+                                    : maggy::SourceModel::kFast;
   config.options.points = static_cast<int>(plant.points());
   config.options.bias_current_a = plant.bias_current_a();
   config.substeps = static_cast<int>(plant.substeps());
   if (plant.has_equilibrium_z_m()) config.equilibrium_z_m = plant.equilibrium_z_m();
   const auto& o = plant.initial();
-  config.initial_offset = {o.x_m(),          o.y_m(),          o.z_m(),         o.roll_rad(),
-                           o.pitch_rad(),    o.yaw_rad(),      o.vx_m_s(),      o.vy_m_s(),
-                           o.vz_m_s(),       o.roll_rate_rad_s(), o.pitch_rate_rad_s(), o.yaw_rate_rad_s()};
+  config.initial_offset = {o.x_m(),
+                           o.y_m(),
+                           o.z_m(),
+                           o.roll_rad(),
+                           o.pitch_rad(),
+                           o.yaw_rad(),
+                           o.vx_m_s(),
+                           o.vy_m_s(),
+                           o.vz_m_s(),
+                           o.roll_rate_rad_s(),
+                           o.pitch_rate_rad_s(),
+                           o.yaw_rate_rad_s()};
   for (const MaggyDisturbance& d : plant.disturbance())
     config.disturbances.push_back({static_cast<int>(d.axis()), to_waveform(d)});
   return config;
 }
 
-field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(const FieldSensors& sensors,
-                                                                   std::uint64_t scenario_seed,
-                                                                   std::string_view participant_name) {
+field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(
+    const FieldSensors& sensors, std::uint64_t scenario_seed, std::string_view participant_name) {
   field_sensors::FieldSensorArrayConfig config;
   config.seed = derive_seed(scenario_seed, participant_name, 0);
   for (std::size_t i = 0; i < kFieldSensors; ++i) {
@@ -257,7 +282,8 @@ hbridge::HBridgeAmplifierConfig to_hbridge_config(const HBridgeAmplifier& amplif
   return config;
 }
 
-maggy_controller::MaggyControllerConfig to_maggy_controller_config(const MaggyController& controller) {
+maggy_controller::MaggyControllerConfig to_maggy_controller_config(
+    const MaggyController& controller) {
   maggy_controller::MaggyControllerConfig config;
   try {
     config.design = maggy_controller::load_design(controller.design_file());
@@ -265,10 +291,29 @@ maggy_controller::MaggyControllerConfig to_maggy_controller_config(const MaggyCo
     throw std::invalid_argument(std::string(error.what()) +
                                 " (write it with: maglev-design --scenario THIS_SCENARIO)");
   }
-  config.mode = controller.estimator() == MaggyController::FULL_STATE ? maggy_controller::EstimatorMode::kFullState
-                                                                      : maggy_controller::EstimatorMode::kFieldSensors;
-  config.start = controller.initialise_from_first_reading() ? maggy_controller::StartEstimate::kFitPosition
-                                                            : maggy_controller::StartEstimate::kEquilibrium;
+  config.mode = controller.estimator() == MaggyController::FULL_STATE
+                    ? maggy_controller::EstimatorMode::kFullState
+                    : maggy_controller::EstimatorMode::kFieldSensors;
+  config.start = controller.initialise_from_first_reading()
+                     ? maggy_controller::StartEstimate::kFitPosition
+                     : maggy_controller::StartEstimate::kEquilibrium;
+  return config;
+}
+
+rig::RigBridgeConfig to_rig_bridge_config(const RigBridge& bridge) {
+  rig::RigBridgeConfig config;
+  config.device = bridge.device();
+  config.baud = bridge.baud();
+  config.sensor_count = bridge.sensor_count();
+  config.sample_period_ns = std::llround(bridge.sample_period_s() * 1e9);
+  config.command_timeout_ns = std::llround(bridge.command_timeout_s() * 1e9);
+  config.duty_limit =
+      static_cast<std::int16_t>(std::min<std::uint32_t>(bridge.duty_limit(), 32767));
+  config.latch_safe_state = bridge.latch_safe_state();
+  config.timestamp_tolerance_us =
+      static_cast<std::uint32_t>(std::llround(bridge.timestamp_tolerance_s() * 1e6));
+  config.field_limit_t = bridge.field_limit_t();
+  config.sensor_range_t = bridge.sensor_range_t();
   return config;
 }
 

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "internal.hpp"
+#include "maglev/rig/rig_bridge_config.hpp"
 
 namespace maglev::scenario::detail {
 namespace {
@@ -164,19 +165,26 @@ void check_maggy_plant(Checker& check, const MaggyPlant& plant, const std::strin
   if (plant.has_equilibrium_z_m()) check.positive(key, "equilibrium_z_m", plant.equilibrium_z_m());
   const auto& o = plant.initial();
   const std::string initial = join_path(key, "initial");
-  for (const auto& [name, value] :
-       std::initializer_list<std::pair<const char*, double>>{{"x_m", o.x_m()}, {"y_m", o.y_m()}, {"z_m", o.z_m()},
-                                                              {"roll_rad", o.roll_rad()}, {"pitch_rad", o.pitch_rad()},
-                                                              {"yaw_rad", o.yaw_rad()}, {"vx_m_s", o.vx_m_s()},
-                                                              {"vy_m_s", o.vy_m_s()}, {"vz_m_s", o.vz_m_s()},
-                                                              {"roll_rate_rad_s", o.roll_rate_rad_s()},
-                                                              {"pitch_rate_rad_s", o.pitch_rate_rad_s()},
-                                                              {"yaw_rate_rad_s", o.yaw_rate_rad_s()}})
+  for (const auto& [name, value] : std::initializer_list<std::pair<const char*, double>>{
+           {"x_m", o.x_m()},
+           {"y_m", o.y_m()},
+           {"z_m", o.z_m()},
+           {"roll_rad", o.roll_rad()},
+           {"pitch_rad", o.pitch_rad()},
+           {"yaw_rad", o.yaw_rad()},
+           {"vx_m_s", o.vx_m_s()},
+           {"vy_m_s", o.vy_m_s()},
+           {"vz_m_s", o.vz_m_s()},
+           {"roll_rate_rad_s", o.roll_rate_rad_s()},
+           {"pitch_rate_rad_s", o.pitch_rate_rad_s()},
+           {"yaw_rate_rad_s", o.yaw_rate_rad_s()}})
     check.finite(initial, name, value);
   for (int i = 0; i < plant.disturbance_size(); ++i) {
     const std::string d_key = join_path(key, "disturbance[" + std::to_string(i) + "]");
     const MaggyDisturbance& d = plant.disturbance(i);
-    if (!d.has_axis()) check.error(join_path(d_key, "axis"), "required field is missing: expected FORCE_X … TORQUE_Z");
+    if (!d.has_axis())
+      check.error(join_path(d_key, "axis"),
+                  "required field is missing: expected FORCE_X … TORQUE_Z");
     check_wave(check, d, d_key);
   }
 }
@@ -334,6 +342,65 @@ void check_bogie_controller(Checker& check, const BogieController& controller,
   check.positive(key, "voltage_limit_v", controller.voltage_limit_v());
 }
 
+// ---------------------------------------------------------------- rig bridge
+
+void check_rig_bridge(Checker& check, const Scenario& scenario, const Participant& participant,
+                      const std::string& key) {
+  const RigBridge& bridge = participant.rig_bridge();
+  if (!bridge.has_device() || bridge.device().empty())
+    check.error(join_path(key, "device"),
+                bridge.has_device() ? "expected the rig's serial device (e.g. /dev/ttyACM0)"
+                                    : std::string(kMissing) +
+                                          " (the rig's serial device, e.g. /dev/ttyACM0, or "
+                                          "maglev-rig-emulator's --link path)");
+  if (!rig::supported_baud(bridge.baud()))
+    check.error(join_path(key, "baud"),
+                "expected a termios speed (9600 … 4000000, e.g. 115200), got " +
+                    std::to_string(bridge.baud()));
+  check.int_in_range(key, "sensor_count", bridge.sensor_count(), 1, kFieldSensors);
+  bool period_known = false;
+  if (check.positive(key, "sample_period_s", bridge.sample_period_s()) &&
+      check.time(key, "sample_period_s", bridge.sample_period_s())) {
+    const auto period_us = nearest_whole(bridge.sample_period_s() * 1e6);
+    if (!period_us || *period_us < 1)
+      check.error(join_path(key, "sample_period_s"),
+                  "expected a whole number of µs" + got(bridge.sample_period_s()));
+    else
+      period_known = true;
+  }
+  // The rig's sample clock makes the steps: one rig sample is the participant's period.
+  if (period_known && scenario.has_base_step_s() && std::isfinite(scenario.base_step_s()) &&
+      scenario.base_step_s() > 0) {
+    const auto base_ns = nearest_whole(scenario.base_step_s() * 1e9);
+    const auto sample_ns = nearest_whole(bridge.sample_period_s() * 1e9);
+    if (base_ns && sample_ns && *base_ns * participant.period_steps() != *sample_ns)
+      check.error(join_path(key, "sample_period_s"),
+                  "the rig samples every " + format_number(bridge.sample_period_s()) +
+                      " s, but base_step_s × period_steps is " +
+                      format_number(scenario.base_step_s() * participant.period_steps()) +
+                      " s: they must be equal (the rig's sample clock drives the steps)");
+  }
+  if (check.positive(key, "command_timeout_s", bridge.command_timeout_s()) &&
+      bridge.command_timeout_s() >= 1.0)
+    check.error(join_path(key, "command_timeout_s"),
+                "expected < 1 s (the firmware's own watchdog is 1 s and must stay the last line)" +
+                    got(bridge.command_timeout_s()));
+  check.int_in_range(key, "duty_limit", bridge.duty_limit(), 1, 4096);
+  if (check.positive(key, "timestamp_tolerance_s", bridge.timestamp_tolerance_s()) &&
+      period_known &&
+      !(bridge.timestamp_tolerance_s() >= 1e-6 &&
+        2 * bridge.timestamp_tolerance_s() < bridge.sample_period_s()))
+    check.error(join_path(key, "timestamp_tolerance_s"),
+                "expected 1 µs up to half the sample period" + got(bridge.timestamp_tolerance_s()));
+  check.positive(key, "field_limit_t", bridge.field_limit_t());
+  check.positive(key, "sensor_range_t", bridge.sensor_range_t());
+  if (scenario.lockstep().mode() != Lockstep::REAL_TIME)
+    check.error(
+        key,
+        "a rig cannot run in lockstep: set `lockstep { mode: REAL_TIME }` (the rig's sample clock "
+        "drives the steps)");
+}
+
 // ---------------------------------------------------------------- participants
 
 bool valid_participant_name(const std::string& name) {
@@ -353,6 +420,7 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
     return;
   }
   std::map<std::string, std::string> first_key_of_name;
+  std::string first_rig_bridge;
   for (int i = 0; i < scenario.participant_size(); ++i) {
     const Participant& participant = scenario.participant(i);
     const std::string key = participant_key(static_cast<std::size_t>(i));
@@ -366,8 +434,8 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
                                               "' may contain only letters, digits, '_' and '-'");
     } else if (participant.name() == kRecorderName || participant.name() == "clock") {
       check.error(join_path(key, "name"), "participant name '" + participant.name() +
-                                              "' is reserved (the run's own " +
-                                              participant.name() + " uses it)");
+                                              "' is reserved (the run's own " + participant.name() +
+                                              " uses it)");
     } else {
       const auto [previous, inserted] =
           first_key_of_name.emplace(participant.name(), join_path(key, "name"));
@@ -390,10 +458,11 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
 
     switch (participant.component_case()) {
       case Participant::COMPONENT_NOT_SET:
-        check.error(key, "participant '" + participant.name() +
-                             "' has no component: expected one of bogie_plant, gap_sensors, "
-                             "coil_amplifier, bogie_controller, replay, maggy_plant, field_sensors, "
-                             "hbridge_amplifier, maggy_controller");
+        check.error(key,
+                    "participant '" + participant.name() +
+                        "' has no component: expected one of bogie_plant, gap_sensors, "
+                        "coil_amplifier, bogie_controller, replay, maggy_plant, field_sensors, "
+                        "hbridge_amplifier, maggy_controller, rig_bridge");
         break;
       case Participant::kBogiePlant:
         check_bogie_plant(check, participant.bogie_plant(), join_path(key, "bogie_plant"));
@@ -435,20 +504,34 @@ void check_participants(Checker& check, const Scenario& scenario, std::int64_t t
         const auto& c = participant.maggy_controller();
         const std::string controller_key = join_path(key, "maggy_controller");
         if (!c.has_design_file() || c.design_file().empty())
-          check.error(join_path(controller_key, "design_file"),
-                      std::string(kMissing) + " (write one with: maglev-design --scenario THIS_FILE)");
+          check.error(
+              join_path(controller_key, "design_file"),
+              std::string(kMissing) + " (write one with: maglev-design --scenario THIS_FILE)");
         if (c.has_duty_weight()) check.positive(controller_key, "duty_weight", c.duty_weight());
         if (c.has_estimator_acceleration_m_s2_per_sqrt_hz())
           check.positive(controller_key, "estimator_acceleration_m_s2_per_sqrt_hz",
                          c.estimator_acceleration_m_s2_per_sqrt_hz());
         break;
       }
+      case Participant::kRigBridge: {
+        const std::string bridge_key = join_path(key, "rig_bridge");
+        check_rig_bridge(check, scenario, participant, bridge_key);
+        if (!first_rig_bridge.empty())
+          check.error(key,
+                      "a second rig_bridge: one rig drives a run's steps (the first is at line " +
+                          std::to_string(sink.location(first_rig_bridge).line) + ")");
+        else
+          first_rig_bridge = key;
+        break;
+      }
       case Participant::kReplay: {
         const auto& replay = participant.replay();
         const std::string replay_key = join_path(key, "replay");
         if (!replay.has_file() || replay.file().empty())
-          check.error(join_path(replay_key, "file"), replay.has_file() ? "expected a file name" : std::string(kMissing));
-        if (replay.topic_size() == 0) check.error(join_path(replay_key, "topic"), "expected at least one topic to replay");
+          check.error(join_path(replay_key, "file"),
+                      replay.has_file() ? "expected a file name" : std::string(kMissing));
+        if (replay.topic_size() == 0)
+          check.error(join_path(replay_key, "topic"), "expected at least one topic to replay");
         break;
       }
     }
@@ -508,7 +591,8 @@ void validate(const Scenario& scenario, DiagnosticSink& sink) {
   if (scenario.has_record()) {
     const Record& record = scenario.record();
     if (!record.has_path() || record.path().empty())
-      check.error("record.path", record.has_path() ? "expected a file name" : std::string(kMissing));
+      check.error("record.path",
+                  record.has_path() ? "expected a file name" : std::string(kMissing));
     check.int_in_range("record", "chunk_size_bytes", record.chunk_size_bytes(), 1024,
                        256u * 1024u * 1024u);
     if (check.positive("record", "flush_interval_s", record.flush_interval_s()))

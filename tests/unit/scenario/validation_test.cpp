@@ -278,6 +278,35 @@ participant {
   for (const char* line : expected) EXPECT_THAT(text, HasSubstr(line));
 }
 
+TEST(Validation, RigBridge) {
+  // The rig's 200 µs samples are the bridge's steps: base 1e-4 × period 2.
+  const auto rig = [](std::string_view lockstep, std::string_view fields) {
+    return std::string(lockstep) +
+           "\nparticipant { name: \"bridge\" period_steps: 2 rig_bridge { " + std::string(fields) +
+           " } }\nparticipant { name: \"c\" period_steps: 2 maggy_controller { design_file: " +
+           "\"d.json\" } }";
+  };
+  const std::string real_time = "lockstep { mode: REAL_TIME }";
+  // (The controller's design file does not exist here: the one error, and not the bridge's.)
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0")txt")),
+              ::testing::AllOf(HasSubstr("cannot read controller design file"),
+                               ::testing::Not(HasSubstr("bridge"))));
+  EXPECT_THAT(error_of(rig(real_time, "")),
+              HasSubstr("rig_bridge.device: required field is missing"));
+  EXPECT_THAT(error_of(rig("", R"txt(device: "/dev/ttyACM0")txt")),
+              HasSubstr("a rig cannot run in lockstep: set `lockstep { mode: REAL_TIME }`"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" sample_period_s: 0.001)txt")),
+              HasSubstr("base_step_s × period_steps is 0.0002 s: they must be equal"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" command_timeout_s: 1.5)txt")),
+              HasSubstr("expected < 1 s (the firmware's own watchdog"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" duty_limit: 5000)txt")),
+              HasSubstr("rig_bridge.duty_limit"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" sensor_count: 4)txt")),
+              HasSubstr("rig_bridge.sensor_count"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" baud: 12345)txt")),
+              HasSubstr("expected a termios speed"));
+}
+
 TEST(Validation, SyntaxErrorsCarryLineAndField) {
   EXPECT_THAT(error_of(R"txt(participant { name: "p" period_steps: -1 bogie_plant {} })txt"),
               HasSubstr("t.pbtxt:4:39: participant[0] \"p\" period_steps: Expected integer"));

@@ -8,10 +8,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace maglev::clock {
 
@@ -30,6 +29,11 @@ struct ClockOptions {
   // clock), whether or not everyone has finished step k − 1; lateness is measured and
   // reported instead of waited for.
   bool real_time = false;
+  // Real time with a rig attached (a rig_bridge participant): the rig's sample clock drives
+  // the steps. The clock grants every step at once and paces nothing; the bridge publishes
+  // step k when the rig's record k arrives, and reports the records' arrival jitter, which
+  // becomes the run's pacing figures ("realtime_clock", source "rig").
+  bool rig_drives_steps = false;
   // Called with {step, total, sim_time_s, wall_time_s, steps_per_s, real_time_factor};
   // unset: progress goes to the log.
   std::function<void(const nlohmann::json&)> on_progress;

@@ -12,6 +12,7 @@
 #include "maglev/maggy/maggy_plant.hpp"
 #include "maglev/maggy_controller/maggy_controller.hpp"
 #include "maglev/plant/bogie_plant.hpp"
+#include "maglev/rig/rig_bridge_config.hpp"
 #include "maglev/sensors/gap_sensor_array.hpp"
 #include "scenario.pb.h"
 
@@ -38,11 +39,15 @@ controller::BogieControllerParameters to_controller_parameters(const BogieContro
 maggy::MaggyPlantConfig to_maggy_plant_config(const MaggyPlant& plant);
 
 // Per-sensor fields merged over `all`; seed = derive_seed(scenario_seed, participant_name, 0).
-field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(const FieldSensors& sensors,
-                                                                   std::uint64_t scenario_seed,
-                                                                   std::string_view participant_name);
+field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(
+    const FieldSensors& sensors, std::uint64_t scenario_seed, std::string_view participant_name);
 hbridge::HBridgeAmplifierConfig to_hbridge_config(const HBridgeAmplifier& amplifier);
 // Reads the design file (throws std::invalid_argument when it is missing or malformed).
-maggy_controller::MaggyControllerConfig to_maggy_controller_config(const MaggyController& controller);
+maggy_controller::MaggyControllerConfig to_maggy_controller_config(
+    const MaggyController& controller);
+
+// The rig bridge: seconds become integer ns and µs (rounded); no I/O (the device is opened by
+// maglev-rig-bridge).
+rig::RigBridgeConfig to_rig_bridge_config(const RigBridge& bridge);
 
 }  // namespace maglev::scenario

@@ -1,0 +1,470 @@
+#include "rig_bridge.hpp"
+
+#include <fmt/format.h>
+#include <poll.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <limits>
+
+#include "maglev/core/topics.hpp"
+#include "maglev/runtime/participant_host.hpp"
+
+namespace maglev::rig_bridge {
+
+using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+constexpr double kLateUs = 200.0;  // one sample period: the latency target
+constexpr const char* kRecordBatchTopic = "maglev/record/batch";
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+class RigBridge::CommandListener final : public DataReaderListener {
+ public:
+  explicit CommandListener(RigBridge& bridge)
+      : bridge_(bridge), codec_(runtime::codec_for<PwmDuties>()), sample_(codec_.make_sample()) {}
+  void on_data_available(DataReader* reader) override {
+    SampleInfo info;
+    while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      Signal value;
+      const runtime::Stamp stamp = codec_.decode(sample_.get(), value);
+      bridge_.on_command(stamp, std::get<PwmDuties>(value));
+    }
+  }
+
+ private:
+  RigBridge& bridge_;
+  const runtime::SignalCodec& codec_;
+  std::shared_ptr<void> sample_;
+};
+
+RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
+    : setup_(std::move(setup)),
+      port_(port),
+      decoder_(rig::decoder_options(setup_.config)),
+      timeline_(setup_.base_step_ns, setup_.period_steps),
+      stream_timeline_(setup_.config.sample_period_ns),
+      gate_(rig::gate_options(setup_.config)),
+      listener_(std::make_unique<CommandListener>(*this)) {
+  {
+    // The known safe state before anything else: the coils off.
+    const std::lock_guard lock(io_mutex_);
+    send_locked(rig::CommandGate::zeros());
+  }
+  const auto& settings = setup_.settings;
+  dds_ = std::make_unique<runtime::DdsContext>(setup_.name, settings.domain_id, settings.run_id,
+                                               settings.qos_file);
+  const auto add_output = [&](const char* topic, std::size_t signal_index) {
+    OutputChannel channel;
+    channel.codec = &runtime::codec_for(signal_index);
+    channel.topic = topic;
+    channel.writer = dds_->create_writer(dds_->topic(topic, channel.codec->make_type_support()),
+                                         runtime::kDataWriterProfile);
+    writers_.emplace_back(topic, channel.writer);
+    outputs_.push_back(std::move(channel));
+  };
+  add_output(topics::kMaggyField, kSignalIndex<FieldReadings>);
+  add_output(topics::kMaggyPwmApplied, kSignalIndex<PwmDuties>);
+  const auto& command_codec = runtime::codec_for<PwmDuties>();
+  readers_.emplace_back(
+      topics::kMaggyPwm,
+      dds_->create_reader(dds_->topic(topics::kMaggyPwm, command_codec.make_type_support()),
+                          runtime::kDataReaderProfile, listener_.get(),
+                          StatusMask::data_available()));
+  if (settings.record && settings.record->batched) {
+    batch_.participant(setup_.name);
+    batch_.run_id(settings.run_id);
+    batch_writer_ = dds_->create_writer(
+        dds_->topic(kRecordBatchTopic,
+                    TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
+        runtime::kDataWriterProfile);
+  }
+  runtime::SessionOptions session;
+  session.name = setup_.name;
+  session.run_id = settings.run_id;
+  session.window_steps = setup_.lockstep.window_steps;
+  session.ready_timeout_s = setup_.lockstep.ready_timeout_s;
+  session.stall_timeout_s = setup_.lockstep.stall_timeout_s;
+  session.real_time = true;
+  session.base_step_ns = setup_.base_step_ns;
+  session_ = std::make_unique<runtime::LockstepSession>(*dds_, session, *this);
+}
+
+RigBridge::~RigBridge() {
+  stop_ = true;
+  wake_.wake();
+  if (reader_.joinable()) reader_.join();
+  dds_.reset();  // entities (and their listener threads) go before the session and listener
+}
+
+int RigBridge::run() {
+  reader_ = std::thread([this] { read_loop(); });
+  const int code = session_->run();
+  stop_ = true;
+  wake_.wake();
+  reader_.join();
+  const std::lock_guard lock(io_mutex_);
+  send_locked(gate_.end());  // whatever ended the run
+  return code;
+}
+
+std::string RigBridge::unmatched_connections() {
+  auto writers = writers_;
+  auto expected = setup_.expected_readers;
+  expected.resize(writers.size(), 0);
+  if (batch_writer_ != nullptr) {
+    writers.emplace_back(kRecordBatchTopic, batch_writer_);
+    expected.push_back(1);  // the recorder
+  }
+  return runtime::describe_unmatched(writers, expected, readers_);
+}
+
+void RigBridge::grant_through(std::int64_t) {
+  if (!run_started_.exchange(true))
+    spdlog::info("{}: run started; the next record from the rig is step 0", setup_.name);
+}
+
+std::string RigBridge::waiting_for() const {
+  if (!run_started_) return "the clock's start";
+  return fmt::format("records from the rig on {} (last step {})", setup_.config.device,
+                     published_step_);
+}
+
+void RigBridge::before_report() {
+  if (batch_writer_ == nullptr) return;
+  batch_.through_step(published_step_);
+  if (!batch_writer_->write(&batch_))
+    throw std::runtime_error("DDS write of the recorder's sample batch failed");
+  batch_.samples().clear();
+}
+
+void RigBridge::on_end(runtime::RunEnd how, const std::string& why) {
+  ended_ = true;
+  const std::lock_guard lock(io_mutex_);
+  send_locked(gate_.end());
+  if (how != runtime::RunEnd::kComplete)
+    spdlog::warn("{}: run ended ({}): zero duties sent to the rig", setup_.name,
+                 why.empty() ? "?" : why);
+}
+
+void RigBridge::send_locked(const rig::Outgoing& out) {
+  try {
+    port_.write_all(out.packet);
+  } catch (const std::exception& error) {
+    if (io_error_.empty()) io_error_ = error.what();  // the serial thread fails the run
+  }
+}
+
+// ---------------------------------------------------------------- rig → DDS
+
+void RigBridge::read_loop() {
+  std::array<std::uint8_t, 8192> buffer{};
+  std::int64_t next_log_ns = steady_ns() + 1'000'000'000;
+  const auto fail = [&](const std::string& message) {
+    if (!ended_) session_->fail(message);
+  };
+  while (!stop_) {
+    std::array<pollfd, 2> fds{{{port_.fd(), POLLIN, 0}, {wake_.read_fd(), POLLIN, 0}}};
+    ::poll(fds.data(), fds.size(), 1);  // 1 ms: the command timeout's resolution
+    const std::int64_t now = steady_ns();
+    if (fds[1].revents != 0) wake_.drain();
+    if ((fds[0].revents & (POLLIN | POLLERR | POLLHUP)) != 0) {
+      std::size_t n = 0;
+      try {
+        n = port_.read_some(buffer);
+      } catch (const std::exception& error) {
+        fail(error.what());
+        break;
+      }
+      if (n == 0 && (fds[0].revents & POLLHUP) != 0) {
+        fail("the rig hung up " + setup_.config.device + " (unplugged, or the emulator stopped)");
+        break;
+      }
+      if (n > 0) {
+        const auto records = decoder_.feed({buffer.data(), n}, now);
+        {
+          const std::lock_guard lock(io_mutex_);
+          decoder_stats_ = decoder_.stats();
+        }
+        if (!records.empty()) {
+          last_record_ns_ = now;
+          session_->update([&] { on_records(records); });
+        }
+      }
+    }
+    tick_gate(now);
+    {
+      std::string error;
+      {
+        const std::lock_guard lock(io_mutex_);
+        error = io_error_;
+      }
+      if (!error.empty()) {
+        fail(error);
+        break;
+      }
+    }
+    // The rig always streams: silence while the run goes means the line or the device failed.
+    const std::int64_t last = last_record_ns_;
+    if (run_started_ && !finished_ && last != 0 && now - last > setup_.config.silence_timeout_ns) {
+      fail(
+          fmt::format("no record from the rig for {:.1f} s (bytes received: {}; check the device, "
+                      "sensor_count = {} and that nothing else reads it)",
+                      static_cast<double>(now - last) * 1e-9, decoder_.stats().bytes,
+                      setup_.config.sensor_count));
+      break;
+    }
+    if (now >= next_log_ns) {
+      next_log_ns += 1'000'000'000;
+      if (run_started_ && !ended_) log_progress();
+    }
+  }
+}
+
+void RigBridge::on_records(const std::vector<rig::DecodedRecord>& records) {
+  bool placed = false;
+  std::uint64_t last_elapsed_us = 0;
+  std::int64_t last_arrival_ns = 0;
+  std::uint64_t last_sample = 0;
+  std::vector<Staged> fields;
+  std::vector<Staged> applied;  // written after every field of this read: fields first
+  for (const rig::DecodedRecord& decoded : records) {
+    if (decoded.discontinuity) {
+      if (timeline_.started())
+        throw std::runtime_error(
+            fmt::format("the rig's timestamps jumped by {} µs (firmware restarted?): stopping",
+                        decoded.gap_us));
+      stream_timeline_ =
+          rig::RigTimeline(setup_.config.sample_period_ns);  // before the run: start over
+      burst_phase_ = rig::BurstPhase();
+    }
+    last_sample =
+        static_cast<std::uint64_t>(stream_timeline_.place(decoded.record.timestamp_us).step);
+    if (!run_started_) {
+      ++records_before_start_;  // the line keeps its alignment before the run, too
+      continue;
+    }
+    if (finished_) continue;
+    if (!timeline_.started()) {
+      // Step 0 on the last record of a burst, so that steps 0, 5, 10, … are the freshest
+      // samples the host gets (burst_phase.hpp).
+      const auto phase = burst_phase_.phase();
+      if (phase && last_sample % rig::kRecordsPerBurst != *phase) {
+        ++records_before_start_;
+        continue;
+      }
+      {
+        const std::lock_guard lock(io_mutex_);
+        gate_.start(decoded.arrival);
+      }
+      spdlog::info("{}: step 0 is the rig's record at {} µs{}", setup_.name,
+                   decoded.record.timestamp_us,
+                   phase ? " (the last of its burst)" : " (burst phase unknown)");
+    }
+    const rig::RigTimeline::Point point = timeline_.place(decoded.record.timestamp_us);
+    placed = true;
+    last_elapsed_us = point.elapsed_us;
+    last_arrival_ns = decoded.arrival;
+    std::int64_t step = point.step;
+    if (step <= published_step_) {
+      ++records_off_grid_;
+      continue;
+    }
+    // A record lost at the very end must not leave the run waiting for its last step.
+    step = std::min(step, setup_.final_step);
+    std::uint32_t flags = 0;
+    Arrival& slot = arrivals_[static_cast<std::size_t>(step) % arrivals_.size()];
+    {
+      const std::lock_guard lock(io_mutex_);
+      slot = {step, decoded.arrival, std::numeric_limits<std::int64_t>::max()};
+      flags = gate_.flags();
+    }
+    fields.push_back(stage(0, fields.size(), step, point.time_ns,
+                           rig::to_field_readings(decoded.record, setup_.config.sensor_range_t)));
+    applied.push_back(stage(1, applied.size(), step, point.time_ns,
+                            rig::to_applied_duties(decoded.record, flags)));
+    published_step_ = step;
+    ++records_published_;
+    if (step == setup_.final_step) {
+      finished_ = true;
+      const std::lock_guard lock(io_mutex_);
+      send_locked(gate_.end());
+      spdlog::info("{}: last step published; zero duties sent to the rig", setup_.name);
+    }
+  }
+  // The records every reader of the field reads first (setup_.lead_stride), then the others,
+  // each group in step order (step_engine.hpp: a sample nobody reads may come late).
+  const auto leads = [&](const Staged& staged) {
+    return setup_.lead_stride > 1 && staged.step % setup_.lead_stride == 0;
+  };
+  for (const Staged& field : fields)
+    if (leads(field)) write(field);
+  for (const Staged& field : fields)
+    if (!leads(field)) write(field);
+  for (const Staged& a : applied) write(a);
+  if (!records.empty()) burst_phase_.observe_read_end(last_sample);
+  // Jitter: the last record of this read against the last of the previous one (the rig's
+  // interval between them is known from its timestamps; the burst structure cancels out).
+  if (!placed) return;
+  if (have_batch_) {
+    const double jitter_us = static_cast<double>(last_arrival_ns - last_batch_arrival_ns_) * 1e-3 -
+                             static_cast<double>(last_elapsed_us - last_batch_elapsed_us_);
+    const std::lock_guard lock(io_mutex_);
+    burst_jitter_.add(std::fabs(jitter_us));
+    if (std::fabs(jitter_us) > kLateUs) ++late_bursts_;
+  }
+  have_batch_ = true;
+  last_batch_arrival_ns_ = last_arrival_ns;
+  last_batch_elapsed_us_ = last_elapsed_us;
+}
+
+RigBridge::Staged RigBridge::stage(std::size_t output, std::size_t slot, std::int64_t step,
+                                   std::int64_t time_ns, const Signal& value) {
+  OutputChannel& channel = outputs_[output];
+  while (channel.samples.size() <= slot) channel.samples.push_back(channel.codec->make_sample());
+  void* sample = channel.samples[slot].get();
+  const runtime::Stamp stamp{setup_.settings.run_id, static_cast<std::uint64_t>(step), time_ns};
+  channel.codec->encode(stamp, value, sample);
+  channel.codec->serialize(sample, channel.bytes);
+  digest_.add(channel.bytes);  // in step order, whatever order the samples are written in
+  ++samples_published_;
+  // Only the field feeds the summary: the controller's observer owns the "pwm" section.
+  if (output == 0) observer_.observe(time_ns, setup_.base_step_ns * setup_.period_steps, value);
+  if (batch_writer_ != nullptr) {
+    control::RecordedSample recorded;
+    recorded.topic(channel.topic);
+    recorded.step(static_cast<std::uint64_t>(step));
+    recorded.sim_time_ns(time_ns);
+    recorded.cdr(channel.bytes);
+    batch_.samples().push_back(std::move(recorded));
+  }
+  return {output, sample, step};
+}
+
+void RigBridge::write(const Staged& staged) {
+  OutputChannel& channel = outputs_[staged.output];
+  if (!channel.writer->write(staged.sample))
+    throw std::runtime_error("DDS write failed on topic " + channel.topic + " at step " +
+                             std::to_string(staged.step));
+  if (staged.output != 0) return;
+  const std::int64_t written = steady_ns();
+  const std::lock_guard lock(io_mutex_);
+  Arrival& slot = arrivals_[static_cast<std::size_t>(staged.step) % arrivals_.size()];
+  if (slot.step == staged.step) slot.published_ns = written;
+}
+
+// ---------------------------------------------------------------- DDS → rig
+
+void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command) {
+  const std::int64_t now = steady_ns();
+  const std::lock_guard lock(io_mutex_);
+  if (stamp.run_id != setup_.settings.run_id) {
+    if (!run_id_warned_)
+      spdlog::warn("{}: command with run id {} ignored", setup_.name, stamp.run_id);
+    run_id_warned_ = true;
+    return;
+  }
+  const auto out = gate_.on_command(command, now);
+  if (gate_.take_event() == rig::GateEvent::kResumed)
+    spdlog::warn("{}: commands resumed at step {}", setup_.name, stamp.step);
+  if (!out) return;
+  send_locked(*out);
+  const std::int64_t sent = steady_ns();
+  const Arrival& arrival = arrivals_[stamp.step % arrivals_.size()];
+  if (arrival.step != static_cast<std::int64_t>(stamp.step)) {
+    ++commands_without_record_;
+    return;
+  }
+  command_latency_.add(static_cast<double>(sent - arrival.arrival_ns) * 1e-3);
+  if (arrival.published_ns <= now) {
+    latency_in_.add(static_cast<double>(arrival.published_ns - arrival.arrival_ns) * 1e-3);
+    latency_loop_.add(static_cast<double>(now - arrival.published_ns) * 1e-3);
+  }
+  latency_out_.add(static_cast<double>(sent - now) * 1e-3);
+}
+
+void RigBridge::tick_gate(std::int64_t now_ns) {
+  const std::lock_guard lock(io_mutex_);
+  const auto out = gate_.on_tick(now_ns);
+  if (gate_.take_event() == rig::GateEvent::kTimeout)
+    spdlog::warn(
+        "{}: EVENT command timeout: no command from the controller for {:.1f} ms (limit {:.0f} "
+        "ms): zero "
+        "duties sent to the rig{}",
+        setup_.name, static_cast<double>(now_ns - gate_.last_command_ns()) * 1e-6,
+        static_cast<double>(setup_.config.command_timeout_ns) * 1e-6,
+        setup_.config.latch_safe_state ? " for the rest of the run" : " until commands resume");
+  if (out) send_locked(*out);
+}
+
+// ---------------------------------------------------------------- reports
+
+void RigBridge::log_progress() {
+  const std::lock_guard lock(io_mutex_);
+  spdlog::info(
+      "{}: rig records {} (resyncs {}, samples lost {}), burst jitter p50/p99/max "
+      "{:.0f}/{:.0f}/{:.0f} µs, "
+      "command latency p50/p99/max {:.0f}/{:.0f}/{:.0f} µs ({} over 200 µs){}",
+      setup_.name, decoder_stats_.records, decoder_stats_.resyncs, decoder_stats_.skipped_samples,
+      burst_jitter_.quantile(0.5), burst_jitter_.quantile(0.99), burst_jitter_.max(),
+      command_latency_.quantile(0.5), command_latency_.quantile(0.99), command_latency_.max(),
+      command_latency_.count_above(kLateUs),
+      gate_.safe_state() ? ", SAFE STATE (zero duties)" : "");
+}
+
+nlohmann::json RigBridge::rig_json_locked() const {
+  const nlohmann::json jitter = burst_jitter_.json(kLateUs);
+  return {
+      {"device", setup_.config.device},
+      {"records_published", records_published_},
+      {"records_before_start", records_before_start_},
+      {"records_off_grid", records_off_grid_},
+      {"steps_without_record", published_step_ + 1 - static_cast<std::int64_t>(records_published_)},
+      {"decoder",
+       {{"bytes", decoder_stats_.bytes},
+        {"records", decoder_stats_.records},
+        {"resyncs", decoder_stats_.resyncs},
+        {"bytes_discarded", decoder_stats_.bytes_discarded},
+        {"skipped_samples", decoder_stats_.skipped_samples}}},
+      {"burst_jitter", jitter},
+      {"command_latency", command_latency_.json(kLateUs)},
+      {"command_latency_parts",
+       {{"record_to_field_written", latency_in_.json(kLateUs)},
+        {"field_written_to_command_received", latency_loop_.json(kLateUs)},
+        {"command_received_to_packet_written", latency_out_.json(kLateUs)}}},
+      {"commands", gate_.commands()},
+      {"commands_without_record", commands_without_record_},
+      {"clamped_commands", gate_.clamped_commands()},
+      {"not_finite_commands", gate_.not_finite_commands()},
+      {"ignored_commands", gate_.ignored_commands()},
+      {"command_timeouts", gate_.timeouts()},
+      // The clock reports this as the run's real-time pacing: the rig drives the steps.
+      {"pacing",
+       {{"source", "rig"},
+        {"grants", jitter["count"]},
+        {"jitter_p50_us", jitter["p50_us"]},
+        {"jitter_p99_us", jitter["p99_us"]},
+        {"jitter_max_us", jitter["max_us"]},
+        {"overruns", late_bursts_}}}};
+}
+
+std::string RigBridge::summary_json() const {
+  nlohmann::json summary = observer_.partial();
+  const std::lock_guard lock(io_mutex_);
+  summary["rig"][setup_.name] = rig_json_locked();
+  return summary.dump();
+}
+
+}  // namespace maglev::rig_bridge

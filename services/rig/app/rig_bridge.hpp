@@ -1,0 +1,163 @@
+#pragma once
+// The rig bridge as a lockstep participant: the rig's records in, FieldReadings (tesla) and
+// the applied duties out on DDS; the controller's PwmDuties in, command packets out. It is
+// not a StepEngine component: the rig's sample clock makes the steps, so it ignores grants
+// beyond "the run has started" (like the recorder, it has its own notion of a completed step:
+// the last record it published).
+//
+// Threads: the serial thread reads and decodes the line, publishes under the session lock,
+// and runs the command gate's timeout; the DDS listener thread forwards each command to the
+// line at once (no thread hop: that is the latency that matters). Lock order: the session's
+// lock before io_mutex_, never the other way.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "maglev/core/digest.hpp"
+#include "maglev/core/run_metrics.hpp"
+#include "maglev/participant/run_settings.hpp"
+#include "maglev/rig/burst_phase.hpp"
+#include "maglev/rig/command_gate.hpp"
+#include "maglev/rig/latency_histogram.hpp"
+#include "maglev/rig/record_decoder.hpp"
+#include "maglev/rig/rig_bridge_config.hpp"
+#include "maglev/rig/rig_timeline.hpp"
+#include "maglev/rig_io/serial_port.hpp"
+#include "maglev/runtime/dds_context.hpp"
+#include "maglev/runtime/lockstep_session.hpp"
+#include "maglev/runtime/signal_codec.hpp"
+#include "maglev_commonPubSubTypes.h"
+
+namespace maglev::rig_bridge {
+
+struct BridgeSetup {
+  std::string name;
+  participant::RunSettings settings;
+  scenario::LockstepSettings lockstep;
+  std::int64_t base_step_ns = 0;
+  std::uint32_t period_steps = 1;
+  std::int64_t final_step = 0;
+  std::vector<std::size_t> expected_readers;  // maggy/field, maggy/pwm_applied
+  // Every reader of maggy/field reads only steps that are multiples of this (the gcd of their
+  // periods; 1 when a reader takes every step, or the recorder reads the topics themselves):
+  // those records of a read are written first, so a 1 kHz controller gets the freshest record
+  // of a burst without waiting for the four before it.
+  std::uint32_t lead_stride = 1;
+  rig::RigBridgeConfig config;
+};
+
+class RigBridge final : public runtime::LockstepTask {
+ public:
+  RigBridge(BridgeSetup setup, const rig_io::SerialPort& port);
+  ~RigBridge() override;
+  RigBridge(const RigBridge&) = delete;
+  RigBridge& operator=(const RigBridge&) = delete;
+
+  // Connects, runs until the run ends; returns the process exit code. Zeros go out at the end.
+  int run();
+
+  std::string unmatched_connections() override;
+  void grant_through(std::int64_t step) override;
+  std::int64_t completed_step() const override { return published_step_; }
+  bool finished() const override { return finished_; }
+  bool blocked_on_grant() const override { return false; }
+  std::string waiting_for() const override;
+  std::uint64_t digest() const override { return digest_.value(); }
+  std::uint64_t samples_published() const override { return samples_published_; }
+  std::string summary_json() const override;
+  void before_report() override;
+  void on_end(runtime::RunEnd how, const std::string& why) override;
+
+ private:
+  class CommandListener;
+  struct OutputChannel {
+    const runtime::SignalCodec* codec = nullptr;
+    eprosima::fastdds::dds::DataWriter* writer = nullptr;
+    std::vector<std::shared_ptr<void>> samples;  // one per record of a read, reused
+    std::vector<std::uint8_t> bytes;
+    std::string topic;
+  };
+  // A sample encoded, digested and batched, to be written to DDS.
+  struct Staged {
+    std::size_t output = 0;
+    void* sample = nullptr;
+    std::int64_t step = 0;
+  };
+  struct Arrival {
+    std::int64_t step = -1;
+    std::int64_t arrival_ns = 0;    // the record's bytes came off the line
+    std::int64_t published_ns = 0;  // its field sample was written to DDS
+  };
+
+  void read_loop();
+  void on_records(const std::vector<rig::DecodedRecord>& records);  // session lock held
+  Staged stage(std::size_t output, std::size_t slot, std::int64_t step, std::int64_t time_ns,
+               const Signal& value);
+  void write(const Staged& staged);
+  void on_command(const runtime::Stamp& stamp, const PwmDuties& command);  // DDS thread
+  void send_locked(const rig::Outgoing& out);                              // io_mutex_ held
+  void tick_gate(std::int64_t now_ns);
+  void log_progress();
+  nlohmann::json rig_json_locked() const;  // io_mutex_ held
+
+  BridgeSetup setup_;
+  const rig_io::SerialPort& port_;
+
+  // The serial thread's.
+  rig::RecordDecoder decoder_;
+  std::atomic<std::int64_t> last_record_ns_{0};
+
+  // Under the session's lock.
+  rig::RigTimeline timeline_;         // the run's steps (step 0: the first record after the start)
+  rig::RigTimeline stream_timeline_;  // every record since the port opened, in samples
+  rig::BurstPhase burst_phase_;
+  std::atomic<bool> run_started_{false};
+  std::int64_t published_step_ = -1;
+  std::uint64_t records_published_ = 0;
+  std::uint64_t records_before_start_ = 0;
+  std::uint64_t records_off_grid_ = 0;  // rounded onto an already published step
+  bool finished_ = false;
+  Digest digest_;
+  std::uint64_t samples_published_ = 0;
+  RunObserver observer_;
+  control::SampleBatch batch_;
+  std::int64_t last_batch_arrival_ns_ = 0;
+  std::uint64_t last_batch_elapsed_us_ = 0;
+  bool have_batch_ = false;
+
+  // Under io_mutex_: the line's write side, the gate, and the timing statistics.
+  mutable std::mutex io_mutex_;
+  rig::CommandGate gate_;
+  std::array<Arrival, 8192> arrivals_{};
+  rig::LatencyHistogram command_latency_;  // record in → command out: the figure that matters
+  rig::LatencyHistogram latency_in_;       // record in → its field sample written
+  rig::LatencyHistogram latency_loop_;  // field written → command received (DDS, controller, DDS)
+  rig::LatencyHistogram latency_out_;   // command received → packet written
+  rig::LatencyHistogram burst_jitter_;
+  std::uint64_t late_bursts_ = 0;
+  std::uint64_t commands_without_record_ = 0;
+  rig::DecoderStats decoder_stats_;
+  std::string io_error_;
+  bool run_id_warned_ = false;
+
+  std::vector<OutputChannel> outputs_;
+  std::unique_ptr<CommandListener> listener_;
+  std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>> writers_;
+  std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>> readers_;
+  eprosima::fastdds::dds::DataWriter* batch_writer_ = nullptr;
+  std::unique_ptr<runtime::DdsContext> dds_;
+  std::unique_ptr<runtime::LockstepSession> session_;
+
+  rig_io::WakePipe wake_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> ended_{false};
+  std::thread reader_;
+};
+
+}  // namespace maglev::rig_bridge

@@ -1,0 +1,256 @@
+// Hardware in the loop against maglev-rig-emulator on a pseudo-terminal: the same controller
+// executable (the running process's /proc/PID/exe, hashed) holds the simulated magnet in
+// lockstep and the emulated rig in real time through maglev-rig-bridge; the bridge zeroes the
+// duties when the controller dies or stalls.
+//
+// The emulator's --report is the ground truth for the rig runs: it integrates the magnet and
+// sees every packet the bridge writes.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "maglev/core/digest.hpp"
+#include "process_runner.hpp"
+
+namespace maglev::testing {
+namespace {
+
+using std::chrono::seconds;
+
+std::string bin(const std::string& name) {
+  return (bin_dir() / name).string();
+}
+
+std::string file_hash(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+  Digest digest;
+  digest.add({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
+  return digest_hex(digest.value());
+}
+
+// The hash of every executable running as the scenario's participant `name`.
+class ExecutableWitness {
+ public:
+  ExecutableWitness(std::filesystem::path scenario, std::string name)
+      : scenario_(std::move(scenario)), name_(std::move(name)) {}
+  void look() {
+    for (const int pid :
+         find_processes({"--scenario", scenario_.string(), "--participant", name_})) {
+      std::error_code error;
+      const auto exe =
+          std::filesystem::read_symlink("/proc/" + std::to_string(pid) + "/exe", error);
+      if (!error) hashes_.insert(file_hash(exe));
+    }
+  }
+  const std::set<std::string>& hashes() const { return hashes_; }
+
+ private:
+  std::filesystem::path scenario_;
+  std::string name_;
+  std::set<std::string> hashes_;
+};
+
+// maglev-rig-emulator on its own thread, behind `link`; stop() interrupts it and returns its
+// report.
+class Emulator {
+ public:
+  Emulator(const TempDir& dir, std::vector<std::string> extra = {})
+      : link_(dir.path("rig").string()), report_(dir.path("emulator.json")) {
+    std::vector<std::string> argv = {bin("maglev-rig-emulator"), "--link", link_, "--report",
+                                     report_.string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    thread_ = std::thread([this, argv] { result_ = run_command(argv, seconds(240)); });
+    for (int i = 0; i < 200 && !std::filesystem::exists(link_); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ~Emulator() {
+    if (thread_.joinable()) stop();
+  }
+  Emulator(const Emulator&) = delete;
+  Emulator& operator=(const Emulator&) = delete;
+  const std::string& link() const { return link_; }
+  nlohmann::json stop() {
+    for (const int pid : find_processes({bin("maglev-rig-emulator"), "--link", link_}))
+      kill(pid, SIGINT);
+    thread_.join();
+    if (result_.exit_code != 0)
+      throw std::runtime_error("maglev-rig-emulator failed:\n" + result_.err);
+    return read_json(report_);
+  }
+
+ private:
+  std::string link_;
+  std::filesystem::path report_;
+  CommandResult result_;
+  std::thread thread_;
+};
+
+// The rig scenario on `link`, with the given design file and duration.
+std::filesystem::path emulated_scenario(const TempDir& dir, const std::string& link,
+                                        const std::filesystem::path& design, double duration_s) {
+  return dir.write("rig.pbtxt",
+                   scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated.pbtxt",
+                                    {{"duration_s", std::to_string(duration_s)},
+                                     {"device", "\"" + link + "\""},
+                                     {"design_file", "\"" + design.string() + "\""}}));
+}
+
+// The simulated scenario and its 1 kHz design (the one both runs use).
+std::filesystem::path designed_simulation(const TempDir& dir, const std::filesystem::path& design) {
+  const auto file = dir.write(
+      "sim.pbtxt", scenario_variant(source_dir() / "scenarios" / "maggy_rig_simulated.pbtxt",
+                                    {{"design_file", "\"" + design.string() + "\""}}));
+  const auto r = run_command({bin("maglev-design"), "--scenario", file.string()}, seconds(120));
+  if (r.exit_code != 0) throw std::runtime_error("maglev-design failed:\n" + r.out + r.err);
+  return file;
+}
+
+void expect_recording_opens(const std::filesystem::path& file, std::uint64_t steps) {
+  const auto info = run_command({bin("maglev-rec"), "info", file.string(), "--json"}, seconds(60));
+  ASSERT_EQ(info.exit_code, 0) << info.out << info.err;
+  const auto summary =
+      run_command({bin("maglev-rec"), "summary", file.string(), "--json"}, seconds(60));
+  ASSERT_EQ(summary.exit_code, 0) << summary.err;
+  EXPECT_EQ(nlohmann::json::parse(summary.out)["metrics"]["field_sensors"]["samples"]
+                .get<std::uint64_t>(),
+            steps);
+}
+
+// Levitated, in simulation: |x|, |y| and |z − z0| stay below 5 mm, no touchdown, and the magnet
+// ends within 0.2 mm of the axis. Against the emulated rig (its report, the true state): it was
+// never dropped while commanded, the same 5 mm bounds, controlled for the whole run, and its
+// RMS lateral offset over the last 0.5 s is below 0.3 mm (sensor noise keeps it moving).
+TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  const auto simulation = designed_simulation(dir, design);
+
+  ExecutableWitness simulated_controller(simulation, "controller");
+  const auto sim = run_command(
+      {bin("maglev-run"), simulation.string(), "--domain", std::to_string(test_domain(60)),
+       "--record", dir.path("sim.mcap").string(), "--summary-json", dir.path("sim.json").string()},
+      seconds(180), [&](int, double) { simulated_controller.look(); });
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const auto simulated = read_json(dir.path("sim.json"));
+  const auto& magnet = simulated["metrics"]["magnet"];
+  EXPECT_LT(magnet["lateral"]["peak"].get<double>(), 5e-3);
+  EXPECT_LT(std::abs(magnet["dof"]["z"]["peak_deviation"].get<double>()), 5e-3);
+  EXPECT_LT(magnet["lateral"]["final"].get<double>(), 0.2e-3);
+  expect_recording_opens(dir.path("sim.mcap"), 10000);
+
+  Emulator emulator(dir);
+  const double duration_s = 4.0;
+  const auto rig = emulated_scenario(dir, emulator.link(), design, duration_s);
+  ExecutableWitness rig_controller(rig, "controller");
+  const auto real = run_command(
+      {bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(61)), "--record",
+       dir.path("rig.mcap").string(), "--summary-json", dir.path("rig.json").string()},
+      seconds(180), [&](int, double) { rig_controller.look(); });
+  const auto report = emulator.stop();
+  ASSERT_EQ(real.exit_code, 0) << real.out << real.err;
+  std::cout << "the emulator's report:\n" << report.dump(2) << "\n";
+
+  // One controller file for both.
+  ASSERT_EQ(simulated_controller.hashes().size(), 1U);
+  EXPECT_EQ(rig_controller.hashes(), simulated_controller.hashes());
+  EXPECT_EQ(*simulated_controller.hashes().begin(), file_hash(bin("maglev-controller")));
+
+  const auto& control = report["control"];
+  EXPECT_FALSE(control["dropped_while_controlled"].get<bool>()) << report.dump(2);
+  EXPECT_GT(control["duration_s"].get<double>(), duration_s - 0.05) << report.dump(2);
+  EXPECT_LT(control["peak_lateral_mm"].get<double>(), 5.0);
+  EXPECT_LT(control["peak_height_error_mm"].get<double>(), 5.0);
+  EXPECT_LT(control["rms_lateral_last_0_5_s_mm"].get<double>(), 0.3) << report.dump(2);
+  EXPECT_EQ(report["packets"]["malformed"], 0);
+  EXPECT_EQ(report["watchdog_trips"], 0);  // the bridge, not the firmware, zeroed the duties
+
+  const auto summary = read_json(dir.path("rig.json"));
+  const auto steps = static_cast<std::uint64_t>(duration_s / 2e-4 + 0.5);
+  EXPECT_EQ(summary["steps"], steps);
+  EXPECT_EQ(summary["realtime_clock"]["source"], "rig");
+  expect_recording_opens(dir.path("rig.mcap"), steps);
+}
+
+// The emulated rig's report of a run whose controller gets `signal` ~1.5 s into the run
+// (then SIGKILL 0.5 s later, when it was only stopped).
+struct Interrupted {
+  nlohmann::json report;
+  CommandResult run;
+  std::filesystem::path recording;
+};
+
+Interrupted interrupt_controller(const TempDir& dir, int signal_number, int domain) {
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  Emulator emulator(dir);
+  const auto rig = emulated_scenario(dir, emulator.link(), design, 8.0);
+  Interrupted out;
+  out.recording = dir.path("rig.mcap");
+  double signalled_at = -1;
+  bool killed = false;
+  out.run = run_command({bin("maglev-run"), rig.string(), "--domain", std::to_string(domain),
+                         "--record", out.recording.string()},
+                        seconds(120), [&](int, double elapsed) {
+                          const auto pids = find_processes(
+                              {"--scenario", rig.string(), "--participant", "controller"});
+                          if (pids.empty()) return;
+                          if (signalled_at < 0 && elapsed > 2.0) {
+                            for (const int pid : pids) kill(pid, signal_number);
+                            signalled_at = elapsed;
+                          } else if (signalled_at >= 0 && !killed && elapsed > signalled_at + 0.5) {
+                            for (const int pid : pids) kill(pid, SIGKILL);
+                            killed = true;
+                          }
+                        });
+  out.report = emulator.stop();
+  std::cout << "controller signalled " << signal_number << " at " << signalled_at
+            << " s; the emulator's report:\n"
+            << out.report.dump(2) << "\n";
+  return out;
+}
+
+// The configured command timeout is 20 ms; the bridge polls the line every 1 ms, and the test
+// machine has two cores, so "within the configured time" is checked with 10 ms to spare.
+constexpr double kTimeoutMs = 20.0;
+constexpr double kSlackMs = 10.0;
+
+TEST(Rig, KillingTheControllerMidRunZeroesTheDutiesWithinTheCommandTimeout) {
+  TempDir dir;
+  const auto r = interrupt_controller(dir, SIGKILL, test_domain(62));
+  EXPECT_NE(r.run.exit_code, 0);  // the run failed, and says so
+  EXPECT_NE(r.run.err.find("controller"), std::string::npos) << r.run.err;
+  ASSERT_TRUE(r.report["zero_after_commands_ms"].is_number()) << r.report.dump(2);
+  EXPECT_LT(r.report["zero_after_commands_ms"].get<double>(), kTimeoutMs + kSlackMs)
+      << r.report.dump(2);
+  EXPECT_EQ(r.report["watchdog_trips"], 0);
+  EXPECT_EQ(r.report["control"]["end_reason"], "zero command");
+  EXPECT_GT(r.report["control"]["duration_s"].get<double>(), 1.0);  // it was levitating until then
+  // The run's recording survives the failure.
+  const auto info = run_command({bin("maglev-rec"), "info", r.recording.string()}, seconds(60));
+  EXPECT_EQ(info.exit_code, 0) << info.out << info.err;
+}
+
+// A controller that hangs (SIGSTOP) is not an exit the launcher sees: only the bridge's command
+// timeout can zero the duties, so this measures the timeout itself.
+TEST(Rig, AStalledControllerTripsTheBridgesCommandTimeout) {
+  TempDir dir;
+  const auto r = interrupt_controller(dir, SIGSTOP, test_domain(63));
+  EXPECT_NE(r.run.exit_code, 0);
+  const std::string output = r.run.out + r.run.err;
+  EXPECT_NE(output.find("EVENT command timeout"), std::string::npos) << output;
+  ASSERT_TRUE(r.report["zero_after_commands_ms"].is_number()) << r.report.dump(2);
+  const double zero_after_ms = r.report["zero_after_commands_ms"].get<double>();
+  EXPECT_GE(zero_after_ms, kTimeoutMs - 1.0) << r.report.dump(2);
+  EXPECT_LT(zero_after_ms, kTimeoutMs + kSlackMs) << r.report.dump(2);
+  EXPECT_EQ(r.report["watchdog_trips"], 0);
+}
+
+}  // namespace
+}  // namespace maglev::testing
