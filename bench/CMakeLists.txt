@@ -12,3 +12,4 @@ add_test(NAME bench_lockstep_smoke COMMAND maglev-bench-lockstep --smoke --domai
 set_tests_properties(bench_lockstep_smoke PROPERTIES LABELS bench TIMEOUT 300)
 add_subdirectory(mcap)
 add_subdirectory(maggy)
+add_subdirectory(rig)

@@ -1,0 +1,156 @@
+// maglev-bench-rig: latency from a rig record arriving on the serial line to the command packet
+// that answers it leaving on the line (bridge → DDS → controller → DDS → bridge), with
+// maglev-rig-emulator standing in for the rig. docs/benchmarks.md, "Rig in the loop".
+//
+//   maglev-bench-rig [--cycles N] [--record] [--json FILE] [--domain N] [--smoke]
+//
+// One real-time run of scenarios/maggy_rig_emulated.pbtxt (bridge + the 1 kHz LQR/Kalman
+// controller + clock) lasting N command cycles (one per 1 ms burst), against the emulator on a
+// pseudo-terminal. The bridge timestamps each record when its bytes come off the line and each
+// command packet when it has been written, and reports the distribution (its summary, "rig");
+// the bench prints it with its three parts, the emulator's own tick lateness, and whether the
+// magnet stayed up. Target (issue 6): p99 below one sample period, 200 µs.
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "bench_support.hpp"
+#include "maglev/launcher/child_process.hpp"
+#include "maglev/runtime/cli.hpp"
+#include "maglev/runtime/process.hpp"
+
+namespace {
+
+using namespace maglev;
+
+std::string exe(const char* name) {
+  return (runtime::executable_dir() / name).string();
+}
+
+void drain(int fd) {
+  char b[4096];
+  while (read(fd, b, sizeof b) > 0) {
+  }
+}
+
+// Runs a command to completion, its output drained; throws when it fails.
+void run_to_end(const std::string& label, const std::vector<std::string>& argv) {
+  launcher::ChildProcess child(label, argv);
+  std::thread out(drain, child.stdout_fd());
+  std::thread err(drain, child.stderr_fd());
+  int status = 0;
+  waitpid(child.pid(), &status, 0);
+  child.set_exited(status);
+  out.join();
+  err.join();
+  if (child.exit_code() != 0)
+    throw std::runtime_error(label + " failed (" + child.describe_exit() + ")");
+}
+
+void print_latency(const char* what, const nlohmann::json& h) {
+  std::printf("  %-44s p50 %7.1f us   p99 %7.1f us   max %8.1f us   over 200 us: %llu of %llu\n",
+              what, h["p50_us"].get<double>(), h["p99_us"].get<double>(), h["max_us"].get<double>(),
+              static_cast<unsigned long long>(h["over_200_us"].get<std::uint64_t>()),
+              static_cast<unsigned long long>(h["count"].get<std::uint64_t>()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const runtime::CommandLine args(argc, argv, {"cycles", "json", "domain"}, {"smoke", "record"});
+    runtime::setup_logging("warn");
+    const bool smoke = args.flag("smoke");
+    const auto cycles = args.integer("cycles").value_or(smoke ? 300 : 10000);
+    if (cycles < 10) throw runtime::UsageError("--cycles: expected >= 10");
+    const auto domain = static_cast<std::uint32_t>(args.integer("domain").value_or(78));
+
+    const auto dir =
+        std::filesystem::temp_directory_path() / fmt::format("maglev-bench-rig-{}", getpid());
+    std::filesystem::create_directories(dir);
+    const auto design = (dir / "design.json").string();
+    const auto link = (dir / "rig").string();
+    const auto emulator_report = (dir / "emulator.json").string();
+    run_to_end("maglev-design", {exe("maglev-design"), "--params", "V2", "--sample-rate-hz", "1000",
+                                 "--out", design});
+
+    // The controller commands once per 1 ms burst (period 5 of 200 µs): a cycle is 1 ms.
+    std::string text =
+        bench::read_text(std::string(MAGLEV_SOURCE_DIR) + "/scenarios/maggy_rig_emulated.pbtxt");
+    text = bench::replace_field(text, "duration_s",
+                                fmt::format("{}", static_cast<double>(cycles) * 1e-3));
+    text = bench::replace_field(text, "device", "\"" + link + "\"");
+    text = bench::replace_field(text, "design_file", "\"" + design + "\"");
+
+    launcher::ChildProcess emulator(
+        "emulator", {exe("maglev-rig-emulator"), "--link", link, "--report", emulator_report,
+                     "--log-level", "warn"});
+    std::thread emulator_out(drain, emulator.stdout_fd());  // it prints its pty's path
+    std::thread emulator_err(drain, emulator.stderr_fd());
+    for (int i = 0; i < 200 && !std::filesystem::exists(link); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    std::vector<std::string> extra;
+    if (args.flag("record")) extra = {"--record", (dir / "rig.mcap").string()};
+    const nlohmann::json summary = bench::run_scenario(text, "rig", false, domain, extra);
+    emulator.send_signal(SIGINT);
+    int status = 0;
+    waitpid(emulator.pid(), &status, 0);
+    emulator.set_exited(status);
+    emulator_out.join();
+    emulator_err.join();
+    std::ifstream report_in(emulator_report);
+    if (!report_in)
+      throw std::runtime_error("the emulator wrote no report (" + emulator.describe_exit() + ")");
+    const nlohmann::json report = nlohmann::json::parse(report_in);
+
+    const auto& rig = summary["metrics"]["rig"].begin().value();
+    const auto& parts = rig["command_latency_parts"];
+    std::printf("maglev-bench-rig: %lld command cycles against maglev-rig-emulator (%u cores)%s\n",
+                static_cast<long long>(cycles), std::thread::hardware_concurrency(),
+                args.flag("record") ? ", recorder on" : "");
+    print_latency("record in -> command packet out", rig["command_latency"]);
+    print_latency("  record in -> its field sample written", parts["record_to_field_written"]);
+    print_latency("  field written -> command received",
+                  parts["field_written_to_command_received"]);
+    print_latency("  command received -> packet written",
+                  parts["command_received_to_packet_written"]);
+    print_latency("burst arrival jitter (1 ms bursts)", rig["burst_jitter"]);
+    print_latency("emulator tick lateness (200 us ticks)", report["tick_lateness"]);
+    const auto& control = report["control"];
+    std::printf(
+        "  magnet: %s; peak lateral %.3f mm, RMS lateral over the last 0.5 s %.3f mm\n",
+        control["dropped_while_controlled"].get<bool>() ? "DROPPED while controlled" : "held",
+        control["peak_lateral_mm"].get<double>(),
+        control["rms_lateral_last_0_5_s_mm"].get<double>());
+    std::printf(
+        "  decoder: %llu resyncs, %llu samples lost; %llu commands, %llu clamped, %llu timeouts\n",
+        static_cast<unsigned long long>(rig["decoder"]["resyncs"].get<std::uint64_t>()),
+        static_cast<unsigned long long>(rig["decoder"]["skipped_samples"].get<std::uint64_t>()),
+        static_cast<unsigned long long>(rig["commands"].get<std::uint64_t>()),
+        static_cast<unsigned long long>(rig["clamped_commands"].get<std::uint64_t>()),
+        static_cast<unsigned long long>(rig["command_timeouts"].get<std::uint64_t>()));
+    if (const auto path = args.value("json")) {
+      std::ofstream(*path)
+          << nlohmann::json{{"cycles", cycles}, {"rig", rig}, {"emulator", report}}.dump(2) << "\n";
+    }
+    std::filesystem::remove_all(dir);
+    // The smoke run checks that the loop closes, not how fast: every cycle got its command.
+    const auto commands = rig["command_latency"]["count"].get<std::int64_t>();
+    if (commands < cycles - 2) {
+      std::fprintf(stderr, "maglev-bench-rig: only %lld of %lld cycles got a command\n",
+                   static_cast<long long>(commands), static_cast<long long>(cycles));
+      return 1;
+    }
+    return control["dropped_while_controlled"].get<bool>() ? 1 : 0;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "maglev-bench-rig: %s\n", error.what());
+    return 1;
+  }
+}
