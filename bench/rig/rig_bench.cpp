@@ -34,26 +34,6 @@ std::string exe(const char* name) {
   return (runtime::executable_dir() / name).string();
 }
 
-void drain(int fd) {
-  char b[4096];
-  while (read(fd, b, sizeof b) > 0) {
-  }
-}
-
-// Runs a command to completion, its output drained; throws when it fails.
-void run_to_end(const std::string& label, const std::vector<std::string>& argv) {
-  launcher::ChildProcess child(label, argv);
-  std::thread out(drain, child.stdout_fd());
-  std::thread err(drain, child.stderr_fd());
-  int status = 0;
-  waitpid(child.pid(), &status, 0);
-  child.set_exited(status);
-  out.join();
-  err.join();
-  if (child.exit_code() != 0)
-    throw std::runtime_error(label + " failed (" + child.describe_exit() + ")");
-}
-
 void print_latency(const char* what, const nlohmann::json& h) {
   std::printf("  %-44s p50 %7.1f us   p99 %7.1f us   max %8.1f us   over 200 us: %llu of %llu\n",
               what, h["p50_us"].get<double>(), h["p99_us"].get<double>(), h["max_us"].get<double>(),
@@ -78,8 +58,8 @@ int main(int argc, char** argv) {
     const auto design = (dir / "design.json").string();
     const auto link = (dir / "rig").string();
     const auto emulator_report = (dir / "emulator.json").string();
-    run_to_end("maglev-design", {exe("maglev-design"), "--params", "V2", "--sample-rate-hz", "1000",
-                                 "--out", design});
+    bench::run_to_end("maglev-design", {exe("maglev-design"), "--params", "V2", "--sample-rate-hz",
+                                        "1000", "--out", design});
 
     // The controller commands once per 1 ms burst (period 5 of 200 µs): a cycle is 1 ms.
     std::string text =
@@ -92,8 +72,8 @@ int main(int argc, char** argv) {
     launcher::ChildProcess emulator(
         "emulator", {exe("maglev-rig-emulator"), "--link", link, "--report", emulator_report,
                      "--log-level", "warn"});
-    std::thread emulator_out(drain, emulator.stdout_fd());  // it prints its pty's path
-    std::thread emulator_err(drain, emulator.stderr_fd());
+    std::thread emulator_out(bench::drain, emulator.stdout_fd());  // it prints its pty's path
+    std::thread emulator_err(bench::drain, emulator.stderr_fd());
     for (int i = 0; i < 200 && !std::filesystem::exists(link); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(25));
     std::vector<std::string> extra;

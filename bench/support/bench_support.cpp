@@ -14,6 +14,25 @@
 
 namespace maglev::bench {
 
+void drain(int fd) {
+  char b[4096];
+  while (read(fd, b, sizeof b) > 0) {
+  }
+}
+
+void run_to_end(const std::string& label, const std::vector<std::string>& argv) {
+  launcher::ChildProcess child(label, argv);
+  std::thread out(drain, child.stdout_fd());
+  std::thread err(drain, child.stderr_fd());
+  int status = 0;
+  waitpid(child.pid(), &status, 0);
+  child.set_exited(status);
+  out.join();
+  err.join();
+  if (child.exit_code() != 0)
+    throw std::runtime_error(label + " failed (" + child.describe_exit() + ")");
+}
+
 nlohmann::json run_scenario(const std::string& text, const std::string& label, bool fused,
                             std::uint32_t domain, const std::vector<std::string>& extra) {
   const auto dir = std::filesystem::temp_directory_path();
@@ -28,23 +47,9 @@ nlohmann::json run_scenario(const std::string& text, const std::string& label, b
                                    std::to_string(domain)};
   if (fused) argv.push_back("--fused");
   argv.insert(argv.end(), extra.begin(), extra.end());
-  launcher::ChildProcess run(label, argv);
-  // The child's output is not needed; drain it so it never blocks on a full pipe.
-  const auto drain = [](int fd) {
-    char b[4096];
-    while (read(fd, b, sizeof b) > 0) {
-    }
-  };
-  std::thread drain_out(drain, run.stdout_fd());
-  std::thread drain_err(drain, run.stderr_fd());
-  int status = 0;
-  waitpid(run.pid(), &status, 0);
-  run.set_exited(status);
-  drain_out.join();
-  drain_err.join();
+  run_to_end("maglev-run " + label, argv);
   std::ifstream in(summary);
-  if (run.exit_code() != 0 || !in)
-    throw std::runtime_error("maglev-run " + label + " failed (" + run.describe_exit() + ")");
+  if (!in) throw std::runtime_error("maglev-run " + label + " wrote no summary");
   nlohmann::json result = nlohmann::json::parse(in);
   std::filesystem::remove(scenario);
   std::filesystem::remove(summary);

@@ -8,6 +8,12 @@
 
 namespace maglev::bench {
 
+// Runs argv to its end, its output drained; throws naming `label` when it fails.
+void run_to_end(const std::string& label, const std::vector<std::string>& argv);
+
+// Reads a child's pipe until it closes (so the child never blocks on a full pipe).
+void drain(int fd);
+
 // Runs maglev-run on `text` (written to a temp file named after `label`) on `domain`, its
 // output drained; returns its summary JSON. Throws when the run fails.
 nlohmann::json run_scenario(const std::string& text, const std::string& label, bool fused,

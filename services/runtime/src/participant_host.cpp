@@ -8,6 +8,7 @@
 
 #include "maglev/core/digest.hpp"
 #include "maglev/core/run_metrics.hpp"
+#include "maglev/core/topics.hpp"
 #include "maglev/runtime/dds_context.hpp"
 #include "maglev/runtime/lockstep_session.hpp"
 #include "maglev/runtime/signal_codec.hpp"
@@ -41,6 +42,18 @@ std::string describe_unmatched(const std::vector<std::pair<std::string, DataWrit
   return missing;
 }
 
+std::string describe_unmatched(std::vector<std::pair<std::string, DataWriter*>> writers,
+                               std::vector<std::size_t> expected_readers,
+                               const std::vector<std::pair<std::string, DataReader*>>& readers,
+                               DataWriter* batch_writer) {
+  expected_readers.resize(writers.size(), 0);
+  if (batch_writer != nullptr) {
+    writers.emplace_back(topics::kRecordBatch, batch_writer);
+    expected_readers.push_back(1);  // the recorder
+  }
+  return describe_unmatched(writers, expected_readers, readers);
+}
+
 // A component driven by a StepEngine, as a lockstep task: samples in from the readers'
 // listeners, samples out through the writers, every one folded into the digest.
 class ParticipantHost::Impl final : public LockstepTask {
@@ -52,14 +65,7 @@ class ParticipantHost::Impl final : public LockstepTask {
   int run() { return session_->run(); }
 
   std::string unmatched_connections() override {
-    auto writers = writers_;
-    auto expected = options_.expected_readers;
-    expected.resize(writers.size(), 0);
-    if (batch_writer_ != nullptr) {
-      writers.emplace_back(kRecordBatchTopicName, batch_writer_);
-      expected.push_back(1);  // the recorder
-    }
-    return describe_unmatched(writers, expected, readers_);
+    return describe_unmatched(writers_, options_.expected_readers, readers_, batch_writer_);
   }
   void grant_through(std::int64_t step) override {
     engine_.grant_through(step);
@@ -145,7 +151,6 @@ class ParticipantHost::Impl final : public LockstepTask {
   std::unique_ptr<LockstepSession> session_;
   DataWriter* batch_writer_ = nullptr;
   control::SampleBatch batch_;
-  static constexpr const char* kRecordBatchTopicName = "maglev/record/batch";
 };
 
 ParticipantHost::Impl::Impl(Component& component, HostOptions options)
@@ -178,7 +183,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
     batch_.participant(options_.name);
     batch_.run_id(options_.run_id);
     batch_writer_ = dds_->create_writer(
-        dds_->topic(kRecordBatchTopicName,
+        dds_->topic(topics::kRecordBatch,
                     TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
         kDataWriterProfile);
   }

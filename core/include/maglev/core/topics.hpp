@@ -8,9 +8,12 @@ inline constexpr const char* kBogieGaps = "bogie/gaps";
 inline constexpr const char* kBogieCoilCommand = "bogie/coil_command";
 inline constexpr const char* kBogieCoilCurrent = "bogie/coil_current";
 
+// Producers hand their samples to the recorder in batches on this topic (Record.transport).
+inline constexpr const char* kRecordBatch = "maglev/record/batch";
+
 inline constexpr const char* kMaggyTruth = "maggy/truth";
-inline constexpr const char* kMaggyField = "maggy/field";          // simulated sensors or the rig
-inline constexpr const char* kMaggyPwm = "maggy/pwm_command";      // the controller's duties
+inline constexpr const char* kMaggyField = "maggy/field";      // simulated sensors or the rig
+inline constexpr const char* kMaggyPwm = "maggy/pwm_command";  // the controller's duties
 inline constexpr const char* kMaggyCurrent = "maggy/solenoid_current";
 // The duties the rig's firmware reports as applied (published by the rig bridge).
 inline constexpr const char* kMaggyPwmApplied = "maggy/pwm_applied";

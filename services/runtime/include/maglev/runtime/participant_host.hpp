@@ -50,6 +50,12 @@ std::string describe_unmatched(
     const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>>& writers,
     const std::vector<std::size_t>& expected_readers,
     const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>>& readers);
+// The same, with the recorder's batch writer (when there is one) expecting the recorder.
+std::string describe_unmatched(
+    std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>> writers,
+    std::vector<std::size_t> expected_readers,
+    const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>>& readers,
+    eprosima::fastdds::dds::DataWriter* batch_writer);
 
 class ParticipantHost {
  public:

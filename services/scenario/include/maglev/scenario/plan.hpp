@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "maglev/core/component.hpp"
+#include "maglev/core/topics.hpp"
 
 namespace maglev::scenario {
 
@@ -50,7 +51,7 @@ inline constexpr const char* kRecorderName = "recorder";
 ScenarioPlan with_recorder(ScenarioPlan plan, bool batched = true);
 
 // The topic on which participants hand their published samples to the recorder.
-inline constexpr const char* kRecordBatchTopic = "maglev/record/batch";
+inline constexpr const char* kRecordBatchTopic = topics::kRecordBatch;
 
 // Direct-feedthrough graph: an edge p -> c when c reads, with Feedthrough::kDirect, a topic p
 // publishes. Returns the participant indices of one cycle in edge order (the first repeated
