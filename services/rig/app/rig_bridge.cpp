@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <spdlog/spdlog.h>
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -20,7 +21,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 namespace {
 
 constexpr double kLateUs = 200.0;  // one sample period: the latency target
-constexpr const char* kRecordBatchTopic = "maglev/record/batch";
 
 std::int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -87,7 +87,7 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
     batch_.participant(setup_.name);
     batch_.run_id(settings.run_id);
     batch_writer_ = dds_->create_writer(
-        dds_->topic(kRecordBatchTopic,
+        dds_->topic(topics::kRecordBatch,
                     TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
         runtime::kDataWriterProfile);
   }
@@ -106,29 +106,25 @@ RigBridge::~RigBridge() {
   stop_ = true;
   wake_.wake();
   if (reader_.joinable()) reader_.join();
+  if (safety_.joinable()) safety_.join();
   dds_.reset();  // entities (and their listener threads) go before the session and listener
 }
 
 int RigBridge::run() {
   reader_ = std::thread([this] { read_loop(); });
+  safety_ = std::thread([this] { safety_loop(); });
   const int code = session_->run();
   stop_ = true;
   wake_.wake();
   reader_.join();
+  safety_.join();
   const std::lock_guard lock(io_mutex_);
   send_locked(gate_.end());  // whatever ended the run
   return code;
 }
 
 std::string RigBridge::unmatched_connections() {
-  auto writers = writers_;
-  auto expected = setup_.expected_readers;
-  expected.resize(writers.size(), 0);
-  if (batch_writer_ != nullptr) {
-    writers.emplace_back(kRecordBatchTopic, batch_writer_);
-    expected.push_back(1);  // the recorder
-  }
-  return runtime::describe_unmatched(writers, expected, readers_);
+  return runtime::describe_unmatched(writers_, setup_.expected_readers, readers_, batch_writer_);
 }
 
 void RigBridge::grant_through(std::int64_t) {
@@ -177,7 +173,7 @@ void RigBridge::read_loop() {
   };
   while (!stop_) {
     std::array<pollfd, 2> fds{{{port_.fd(), POLLIN, 0}, {wake_.read_fd(), POLLIN, 0}}};
-    ::poll(fds.data(), fds.size(), 1);  // 1 ms: the command timeout's resolution
+    ::poll(fds.data(), fds.size(), 1);  // 1 ms: how often the silence and errors are checked
     const std::int64_t now = steady_ns();
     if (fds[1].revents != 0) wake_.drain();
     if ((fds[0].revents & (POLLIN | POLLERR | POLLHUP)) != 0) {
@@ -204,7 +200,6 @@ void RigBridge::read_loop() {
         }
       }
     }
-    tick_gate(now);
     {
       std::string error;
       {
@@ -393,6 +388,23 @@ void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command
     latency_loop_.add(static_cast<double>(now - arrival.published_ns) * 1e-3);
   }
   latency_out_.add(static_cast<double>(sent - now) * 1e-3);
+}
+
+// The command timeout on its own thread: the serial thread can block in a DDS write for the
+// writer's max_blocking_time when a reader stops acknowledging — exactly when the controller
+// hangs — and the zeros must not wait for that.
+void RigBridge::safety_loop() {
+  timespec next{};
+  ::clock_gettime(CLOCK_MONOTONIC, &next);
+  while (!stop_) {
+    next.tv_nsec += 1'000'000;  // 1 ms: the command timeout's resolution
+    if (next.tv_nsec >= 1'000'000'000) {
+      next.tv_nsec -= 1'000'000'000;
+      ++next.tv_sec;
+    }
+    ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    tick_gate(steady_ns());
+  }
 }
 
 void RigBridge::tick_gate(std::int64_t now_ns) {

@@ -5,10 +5,10 @@
 // beyond "the run has started" (like the recorder, it has its own notion of a completed step:
 // the last record it published).
 //
-// Threads: the serial thread reads and decodes the line, publishes under the session lock,
-// and runs the command gate's timeout; the DDS listener thread forwards each command to the
-// line at once (no thread hop: that is the latency that matters). Lock order: the session's
-// lock before io_mutex_, never the other way.
+// Threads: the serial thread reads and decodes the line and publishes under the session lock;
+// the safety thread runs the command gate's timeout every 1 ms; the DDS listener thread forwards
+// each command to the line at once (no thread hop: that is the latency that matters). Lock order:
+// the session's lock before io_mutex_, never the other way.
 
 #include <array>
 #include <atomic>
@@ -102,6 +102,7 @@ class RigBridge final : public runtime::LockstepTask {
   void write(const Staged& staged);
   void on_command(const runtime::Stamp& stamp, const PwmDuties& command);  // DDS thread
   void send_locked(const rig::Outgoing& out);                              // io_mutex_ held
+  void safety_loop();  // the command timeout, every 1 ms, whatever the serial thread does
   void tick_gate(std::int64_t now_ns);
   void log_progress();
   nlohmann::json rig_json_locked() const;  // io_mutex_ held
@@ -158,6 +159,7 @@ class RigBridge final : public runtime::LockstepTask {
   std::atomic<bool> stop_{false};
   std::atomic<bool> ended_{false};
   std::thread reader_;
+  std::thread safety_;
 };
 
 }  // namespace maglev::rig_bridge
