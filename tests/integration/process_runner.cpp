@@ -1,12 +1,16 @@
 #include "process_runner.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <fstream>
-#include <algorithm>
+#include <map>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -16,8 +20,12 @@
 
 namespace maglev::testing {
 
-std::filesystem::path bin_dir() { return MAGLEV_BIN_DIR; }
-std::filesystem::path source_dir() { return MAGLEV_SOURCE_DIR; }
+std::filesystem::path bin_dir() {
+  return MAGLEV_BIN_DIR;
+}
+std::filesystem::path source_dir() {
+  return MAGLEV_SOURCE_DIR;
+}
 
 std::string scenario_variant(const std::filesystem::path& base,
                              const std::vector<std::pair<std::string, std::string>>& replacements) {
@@ -121,9 +129,32 @@ std::vector<int> find_processes(const std::vector<std::string>& needles) {
 }
 
 int test_domain(int offset) {
-  // Spread over the valid domains 10..229 (DDS allows 0..232): tests running at the same
-  // time have different pids, so they land on different domains.
-  return 10 + static_cast<int>((static_cast<long>(getpid()) + 97L * offset) % 220);
+  // Domains 10..199 (the benchmark smoke runs use 211 and up). A hash of pid and offset alone
+  // let two test processes running at once meet on one domain — and every test run has run
+  // id 1 — so each domain is claimed with an flock on /tmp/maglev-test-domain-N.lock, held
+  // until this process exits.
+  constexpr int kFirst = 10;
+  constexpr int kCount = 190;
+  static std::mutex mutex;
+  static std::map<int, int> claimed;  // offset → domain
+  const std::lock_guard lock(mutex);
+  if (const auto it = claimed.find(offset); it != claimed.end()) return it->second;
+  const int start = static_cast<int>((static_cast<long>(getpid()) + 97L * offset) % kCount);
+  for (int i = 0; i < kCount; ++i) {
+    const int domain = kFirst + (start + i) % kCount;
+    bool mine = false;
+    for (const auto& [other, taken] : claimed) mine = mine || taken == domain;
+    if (mine) continue;
+    const std::string path = "/tmp/maglev-test-domain-" + std::to_string(domain) + ".lock";
+    const int fd = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {  // fd stays open: the claim lasts the process
+      claimed[offset] = domain;
+      return domain;
+    }
+    ::close(fd);
+  }
+  return kFirst + start;  // every domain claimed: share one rather than fail
 }
 
 }  // namespace maglev::testing

@@ -15,8 +15,12 @@ namespace {
 
 using std::chrono::seconds;
 
-std::filesystem::path scenario(const std::string& name) { return source_dir() / "scenarios" / name; }
-std::string bin(const std::string& name) { return (bin_dir() / name).string(); }
+std::filesystem::path scenario(const std::string& name) {
+  return source_dir() / "scenarios" / name;
+}
+std::string bin(const std::string& name) {
+  return (bin_dir() / name).string();
+}
 
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -38,14 +42,17 @@ struct RecordedRun {
   nlohmann::json summary;
 
   RecordedRun() {
-    scenario_file =
-        dir.write("damped.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "1.3"}}));
+    scenario_file = dir.write(
+        "damped.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "1.3"}}));
     recording = dir.path("run.mcap");
-    const auto result = run_command({bin("maglev-run"), scenario_file.string(), "--domain",
-                                     std::to_string(test_domain(20)), "--record", recording.string(),
-                                     "--summary-json", dir.path("summary.json").string()},
-                                    seconds(120));
-    if (result.exit_code != 0) throw std::runtime_error("recorded run failed:\n" + result.err);
+    const auto result = run_command(
+        {bin("maglev-run"), scenario_file.string(), "--domain", std::to_string(test_domain(20)),
+         "--record", recording.string(), "--summary-json", dir.path("summary.json").string()},
+        seconds(120));
+    if (result.exit_code != 0)
+      throw std::runtime_error(
+          "recorded run failed (exit code " + std::to_string(result.exit_code) + ", signal " +
+          std::to_string(result.term_signal) + "):\n" + result.out + result.err);
     summary = read_json(dir.path("summary.json"));
   }
 };
@@ -57,8 +64,8 @@ const RecordedRun& recorded_run() {
 
 // A copy of `in` whose schema of `type` has `from` replaced by `to`: a recording made by a
 // build with other IDL types.
-void forge_schema(const std::filesystem::path& in, const std::filesystem::path& out, const std::string& type,
-                  const std::string& from, const std::string& to) {
+void forge_schema(const std::filesystem::path& in, const std::filesystem::path& out,
+                  const std::string& type, const std::string& from, const std::string& to) {
   const auto reader = mcap::Reader::open(in);
   mcap::Writer writer(out, mcap::WriterOptions{});
   for (const auto& [name, values] : reader.metadata()) writer.write_metadata(name, values);
@@ -74,17 +81,19 @@ void forge_schema(const std::filesystem::path& in, const std::filesystem::path& 
   }
   std::map<std::uint16_t, std::uint16_t> channel_ids;
   for (const auto& [id, channel] : reader.channels())
-    channel_ids[id] = writer.add_channel(schema_ids.at(channel.schema_id), channel.topic, channel.message_encoding,
-                                         channel.metadata);
+    channel_ids[id] = writer.add_channel(schema_ids.at(channel.schema_id), channel.topic,
+                                         channel.message_encoding, channel.metadata);
   reader.for_each_message([&](const mcap::MessageView& m) {
-    writer.write_message(channel_ids.at(m.channel_id), m.sequence, m.log_time, m.publish_time, m.data);
+    writer.write_message(channel_ids.at(m.channel_id), m.sequence, m.log_time, m.publish_time,
+                         m.data);
   });
   writer.close();
 }
 
 TEST(Recording, InfoListsTopicsCountsAndMetadata) {
   const auto& run = recorded_run();
-  const auto r = run_command({bin("maglev-rec"), "info", run.recording.string(), "--json"}, seconds(30));
+  const auto r =
+      run_command({bin("maglev-rec"), "info", run.recording.string(), "--json"}, seconds(30));
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const auto info = nlohmann::json::parse(r.out);
   EXPECT_TRUE(info["complete"].get<bool>());
@@ -108,7 +117,8 @@ TEST(Recording, InfoListsTopicsCountsAndMetadata) {
 
 TEST(Recording, SummaryFromTheRecordingEqualsTheRunsSummary) {
   const auto& run = recorded_run();
-  const auto r = run_command({bin("maglev-rec"), "summary", run.recording.string(), "--json"}, seconds(30));
+  const auto r =
+      run_command({bin("maglev-rec"), "summary", run.recording.string(), "--json"}, seconds(30));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto recomputed = nlohmann::json::parse(r.out);
   EXPECT_EQ(recomputed["digest"], run.summary["digest"]);
@@ -116,19 +126,21 @@ TEST(Recording, SummaryFromTheRecordingEqualsTheRunsSummary) {
   live.erase("recording");
   EXPECT_EQ(recomputed["metrics"], live);
   for (const char* participant : {"plant", "sensors", "controller", "amplifier"})
-    EXPECT_EQ(recomputed["participants"][participant], run.summary["participants"][participant]) << participant;
+    EXPECT_EQ(recomputed["participants"][participant], run.summary["participants"][participant])
+        << participant;
 }
 
 TEST(Recording, TheRecorderIsNotInTheDigestAndFusedRecordingsEqualDistributedOnes) {
   const auto& run = recorded_run();
   TempDir dir;
   const auto fused = dir.path("fused.mcap");
-  const auto r = run_command({bin("maglev-run"), run.scenario_file.string(), "--fused", "--record", fused.string(),
-                              "--summary-json", dir.path("f.json").string()},
+  const auto r = run_command({bin("maglev-run"), run.scenario_file.string(), "--fused", "--record",
+                              fused.string(), "--summary-json", dir.path("f.json").string()},
                              seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_json(dir.path("f.json"))["digest"], run.summary["digest"]);
-  const auto d = run_command({bin("maglev-rec"), "diff", run.recording.string(), fused.string()}, seconds(60));
+  const auto d =
+      run_command({bin("maglev-rec"), "diff", run.recording.string(), fused.string()}, seconds(60));
   EXPECT_EQ(d.exit_code, 0) << d.out << d.err;
   EXPECT_NE(d.out.find("equal (tolerance 0)"), std::string::npos) << d.out;
 }
@@ -141,7 +153,8 @@ TEST(Recording, TwoRunsGiveIdenticalRecordingsButForWallClockFields) {
                               std::to_string(test_domain(21)), "--record", again.string()},
                              seconds(120));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto d = run_command({bin("maglev-rec"), "diff", run.recording.string(), again.string(), "--json"}, seconds(60));
+  const auto d = run_command(
+      {bin("maglev-rec"), "diff", run.recording.string(), again.string(), "--json"}, seconds(60));
   ASSERT_EQ(d.exit_code, 0) << d.out;
   const auto report = nlohmann::json::parse(d.out);
   EXPECT_TRUE(report["equal"].get<bool>());
@@ -155,12 +168,14 @@ TEST(Recording, PerTopicRecordingEqualsBatchedRecording) {
   std::string text = read_file(run.scenario_file);
   text += "record { path: \"" + per_topic.string() + "\" transport: PER_TOPIC }\n";
   const auto file = dir.write("per_topic.pbtxt", text);
-  const auto r = run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(test_domain(27)),
-                              "--summary-json", dir.path("s.json").string()},
-                             seconds(120));
+  const auto r =
+      run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(test_domain(27)),
+                   "--summary-json", dir.path("s.json").string()},
+                  seconds(120));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_json(dir.path("s.json"))["digest"], run.summary["digest"]);
-  const auto d = run_command({bin("maglev-rec"), "diff", run.recording.string(), per_topic.string()}, seconds(60));
+  const auto d = run_command(
+      {bin("maglev-rec"), "diff", run.recording.string(), per_topic.string()}, seconds(60));
   EXPECT_EQ(d.exit_code, 0) << d.out;
   EXPECT_EQ(read_json(dir.path("s.json"))["metrics"]["recording"]["messages"], 28600);
 }
@@ -169,8 +184,8 @@ TEST(Recording, ExportWritesOneColumnPerFieldWithUnits) {
   const auto& run = recorded_run();
   TempDir dir;
   const auto csv = dir.path("truth.csv");
-  const auto r = run_command({bin("maglev-rec"), "export", run.recording.string(), "--topic", "bogie/truth", "--csv",
-                              csv.string()},
+  const auto r = run_command({bin("maglev-rec"), "export", run.recording.string(), "--topic",
+                              "bogie/truth", "--csv", csv.string()},
                              seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(csv);
@@ -198,7 +213,8 @@ TEST(Recording, ExportWritesOneColumnPerFieldWithUnits) {
   const auto cells = csv_row(last);
   ASSERT_EQ(cells.size(), columns.size());
   const auto index = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) -
+                                    columns.begin());
   };
   EXPECT_EQ(cells[index("stamp.step")], "12999");
   EXPECT_NEAR(std::stod(cells[index("z_m [m]")]), 0.0272, 0.003);
@@ -208,39 +224,45 @@ TEST(Recording, PlotWritesAPng) {
   const auto& run = recorded_run();
   TempDir dir;
   const auto png = dir.path("run.png");
-  const auto r = run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", png.string()}, seconds(60));
+  const auto r = run_command(
+      {bin("maglev-rec"), "plot", run.recording.string(), "--out", png.string()}, seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string bytes = read_file(png);
   ASSERT_GT(bytes.size(), 10000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
   const auto sized = dir.path("sized.png");
-  ASSERT_EQ(run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", sized.string(), "--size", "800x600"},
+  ASSERT_EQ(run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", sized.string(),
+                         "--size", "800x600"},
                         seconds(60))
                 .exit_code,
             0);
   // PNG IHDR: width and height, big-endian, at bytes 16 and 20.
   const std::string header = read_file(sized).substr(16, 8);
   const auto be32 = [&](std::size_t at) {
-    return (static_cast<unsigned char>(header[at]) << 24) | (static_cast<unsigned char>(header[at + 1]) << 16) |
-           (static_cast<unsigned char>(header[at + 2]) << 8) | static_cast<unsigned char>(header[at + 3]);
+    return (static_cast<unsigned char>(header[at]) << 24) |
+           (static_cast<unsigned char>(header[at + 1]) << 16) |
+           (static_cast<unsigned char>(header[at + 2]) << 8) |
+           static_cast<unsigned char>(header[at + 3]);
   };
   EXPECT_EQ(be32(0), 800);
   EXPECT_EQ(be32(4), 600);
   const auto custom = dir.path("custom.png");
-  const auto c = run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", custom.string(), "--topic",
-                              "bogie/coil_current", "--field", "current_a[0]", "--field", "voltage_v[0]"},
-                             seconds(60));
+  const auto c = run_command(
+      {bin("maglev-rec"), "plot", run.recording.string(), "--out", custom.string(), "--topic",
+       "bogie/coil_current", "--field", "current_a[0]", "--field", "voltage_v[0]"},
+      seconds(60));
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_EQ(read_file(custom).substr(1, 3), "PNG");
-  const auto bad = run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", custom.string(), "--topic",
-                                "bogie/coil_current", "--field", "nope"},
-                               seconds(60));
+  const auto bad =
+      run_command({bin("maglev-rec"), "plot", run.recording.string(), "--out", custom.string(),
+                   "--topic", "bogie/coil_current", "--field", "nope"},
+                  seconds(60));
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("no field nope"), std::string::npos) << bad.err;
 }
 
-std::string rerun_scenario(const std::filesystem::path& recording, const std::filesystem::path& record_to,
-                           const std::string& kd) {
+std::string rerun_scenario(const std::filesystem::path& recording,
+                           const std::filesystem::path& record_to, const std::string& kd) {
   const std::string damped = read_file(scenario("bogie_damped.pbtxt"));
   const auto begin = damped.find("participant {\n  name: \"controller\"");
   const auto end = damped.find("participant {\n  name: \"amplifier\"");
@@ -248,40 +270,46 @@ std::string rerun_scenario(const std::filesystem::path& recording, const std::fi
   const auto kd_at = controller.find("kd: 2000.0");
   controller.replace(kd_at, 10, "kd: " + kd);
   return "name: \"rerun\"\nrun_id: 1\nbase_step_s: 1e-4\nduration_s: 1.3\n"
-         "participant {\n  name: \"replay\"\n  period_steps: 10\n  replay { file: \"" + recording.string() +
-         "\" topic: \"bogie/gaps\" }\n}\n" + controller + "record { path: \"" + record_to.string() + "\" }\n";
+         "participant {\n  name: \"replay\"\n  period_steps: 10\n  replay { file: \"" +
+         recording.string() + "\" topic: \"bogie/gaps\" }\n}\n" + controller + "record { path: \"" +
+         record_to.string() + "\" }\n";
 }
 
 TEST(Replay, SameControllerReRunGivesZeroDifferenceAndAChangedGainIsFound) {
   const auto& run = recorded_run();
   TempDir dir;
   // The real controller binary, as its own process, against the replayed sensor samples.
-  const auto same = dir.write("same.pbtxt", rerun_scenario(run.recording, dir.path("same.mcap"), "2000.0"));
-  const auto r = run_command({bin("maglev-run"), same.string(), "--domain", std::to_string(test_domain(22)),
-                              "--summary-json", dir.path("same.json").string()},
-                             seconds(120));
+  const auto same =
+      dir.write("same.pbtxt", rerun_scenario(run.recording, dir.path("same.mcap"), "2000.0"));
+  const auto r =
+      run_command({bin("maglev-run"), same.string(), "--domain", std::to_string(test_domain(22)),
+                   "--summary-json", dir.path("same.json").string()},
+                  seconds(120));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The replay published the recorded bytes: its digest is the original sensors' digest.
   EXPECT_EQ(read_json(dir.path("same.json"))["participants"]["replay"]["digest"],
             run.summary["participants"]["sensors"]["digest"]);
-  const auto equal = run_command({bin("maglev-rec"), "diff", run.recording.string(), dir.path("same.mcap").string(),
-                                  "--topic", "bogie/coil_command"},
+  const auto equal = run_command({bin("maglev-rec"), "diff", run.recording.string(),
+                                  dir.path("same.mcap").string(), "--topic", "bogie/coil_command"},
                                  seconds(60));
   EXPECT_EQ(equal.exit_code, 0) << equal.out;
 
-  const auto changed = dir.write("changed.pbtxt", rerun_scenario(run.recording, dir.path("changed.mcap"), "2500.0"));
-  const auto c = run_command({bin("maglev-run"), changed.string(), "--domain", std::to_string(test_domain(23))},
-                             seconds(120));
+  const auto changed =
+      dir.write("changed.pbtxt", rerun_scenario(run.recording, dir.path("changed.mcap"), "2500.0"));
+  const auto c = run_command(
+      {bin("maglev-run"), changed.string(), "--domain", std::to_string(test_domain(23))},
+      seconds(120));
   ASSERT_EQ(c.exit_code, 0) << c.err;
-  const auto d = run_command({bin("maglev-rec"), "diff", run.recording.string(), dir.path("changed.mcap").string(),
-                              "--topic", "bogie/coil_command", "--json"},
-                             seconds(60));
+  const auto d =
+      run_command({bin("maglev-rec"), "diff", run.recording.string(),
+                   dir.path("changed.mcap").string(), "--topic", "bogie/coil_command", "--json"},
+                  seconds(60));
   EXPECT_EQ(d.exit_code, 1) << d.out;
   const auto report = nlohmann::json::parse(d.out);
   // The gain acts where the derivative term first acts: the first non-zero command.
   const auto csv = dir.path("commands.csv");
-  ASSERT_EQ(run_command({bin("maglev-rec"), "export", run.recording.string(), "--topic", "bogie/coil_command", "--csv",
-                         csv.string()},
+  ASSERT_EQ(run_command({bin("maglev-rec"), "export", run.recording.string(), "--topic",
+                         "bogie/coil_command", "--csv", csv.string()},
                         seconds(60))
                 .exit_code,
             0);
@@ -307,7 +335,8 @@ TEST(Replay, ARecordingWithOtherTypesIsRefusedNamingTheType) {
   const auto forged = dir.path("forged.mcap");
   forge_schema(run.recording, forged, "maglev::bogie::GapMeasurement", "unsigned long status[4];",
                "unsigned long status[3];");
-  const auto paced = run_command({bin("maglev-replay"), forged.string(), "--wait-readers", "0"}, seconds(60));
+  const auto paced =
+      run_command({bin("maglev-replay"), forged.string(), "--wait-readers", "0"}, seconds(60));
   EXPECT_NE(paced.exit_code, 0);
   EXPECT_NE(paced.err.find("maglev::bogie::GapMeasurement"), std::string::npos) << paced.err;
   EXPECT_NE(paced.err.find("differs from this build"), std::string::npos) << paced.err;
@@ -321,37 +350,41 @@ TEST(Replay, PacedReplayPublishesTheRecordedSamplesInRealTime) {
   const auto& run = recorded_run();
   TempDir dir;
   const auto started = std::chrono::steady_clock::now();
-  const auto r = run_command({bin("maglev-replay"), run.recording.string(), "--rate", "4", "--topics",
-                              "bogie/gaps,bogie/coil_command", "--from-time", "0.5", "--to-time", "1.0",
-                              "--wait-readers", "0", "--domain", std::to_string(test_domain(24))},
-                             seconds(60));
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const auto r =
+      run_command({bin("maglev-replay"), run.recording.string(), "--rate", "4", "--topics",
+                   "bogie/gaps,bogie/coil_command", "--from-time", "0.5", "--to-time", "1.0",
+                   "--wait-readers", "0", "--domain", std::to_string(test_domain(24))},
+                  seconds(60));
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // 0.5 s of recording at 4x: about 0.125 s of pacing (plus start-up).
   EXPECT_GT(elapsed, 0.12);
-  EXPECT_NE(r.err.find("published 1002 samples in"), std::string::npos) << r.err;  // 501 steps of each topic
+  EXPECT_NE(r.err.find("published 1002 samples in"), std::string::npos)
+      << r.err;  // 501 steps of each topic
 }
-
-
 
 TEST(CrashSafety, AfterSigkillOfTheRecorderEveryCompletedChunkIsReadableAndRecoverable) {
   TempDir dir;
   // Small chunks, flushed at least every 0.2 s, and a long run.
   std::string text = scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "30"}});
-  text += "record { path: \"" + dir.path("crash.mcap").string() + "\" chunk_size_bytes: 65536 flush_interval_s: 0.2 }\n";
+  text += "record { path: \"" + dir.path("crash.mcap").string() +
+          "\" chunk_size_bytes: 65536 flush_interval_s: 0.2 }\n";
   const auto file = dir.write("long.pbtxt", text);
   const int domain = test_domain(25);
   bool killed = false;
-  const auto r = run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(domain)}, seconds(90),
-                             [&](int, double elapsed) {
-                               if (killed || elapsed < 3.0) return;
-                               for (const int pid : find_processes({bin("maglev-recorder"), std::to_string(domain)}))
-                                 kill(pid, SIGKILL);
-                               killed = true;
-                             });
+  const auto r = run_command(
+      {bin("maglev-run"), file.string(), "--domain", std::to_string(domain)}, seconds(90),
+      [&](int, double elapsed) {
+        if (killed || elapsed < 3.0) return;
+        for (const int pid : find_processes({bin("maglev-recorder"), std::to_string(domain)}))
+          kill(pid, SIGKILL);
+        killed = true;
+      });
   ASSERT_TRUE(killed);
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("process 'recorder' failed (killed by signal 9"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("process 'recorder' failed (killed by signal 9"), std::string::npos)
+      << r.err;
 
   const auto crashed = dir.path("crash.mcap");
   const auto info = run_command({bin("maglev-rec"), "info", crashed.string()}, seconds(30));
@@ -360,10 +393,12 @@ TEST(CrashSafety, AfterSigkillOfTheRecorderEveryCompletedChunkIsReadableAndRecov
   EXPECT_NE(info.out.find("maglev-rec recover"), std::string::npos) << info.out;
 
   const auto fixed = dir.path("fixed.mcap");
-  const auto rec = run_command({bin("maglev-rec"), "recover", crashed.string(), fixed.string()}, seconds(60));
+  const auto rec =
+      run_command({bin("maglev-rec"), "recover", crashed.string(), fixed.string()}, seconds(60));
   ASSERT_EQ(rec.exit_code, 0) << rec.err << rec.out;
   EXPECT_NE(rec.out.find("lost:"), std::string::npos) << rec.out;
-  const auto fixed_info = run_command({bin("maglev-rec"), "info", fixed.string(), "--json"}, seconds(30));
+  const auto fixed_info =
+      run_command({bin("maglev-rec"), "info", fixed.string(), "--json"}, seconds(30));
   ASSERT_EQ(fixed_info.exit_code, 0) << fixed_info.out;
   const auto j = nlohmann::json::parse(fixed_info.out);
   EXPECT_TRUE(j["complete"].get<bool>());
@@ -372,13 +407,15 @@ TEST(CrashSafety, AfterSigkillOfTheRecorderEveryCompletedChunkIsReadableAndRecov
   // What was recovered is a consistent prefix of the run: the fused run of the same scenario
   // has the same samples for those steps.
   const auto fused = dir.path("fused.mcap");
-  const std::string fused_text = scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "30"}});
-  ASSERT_EQ(run_command({bin("maglev-run"), dir.write("fused.pbtxt", fused_text).string(), "--fused", "--record",
-                         fused.string()},
+  const std::string fused_text =
+      scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "30"}});
+  ASSERT_EQ(run_command({bin("maglev-run"), dir.write("fused.pbtxt", fused_text).string(),
+                         "--fused", "--record", fused.string()},
                         seconds(120))
                 .exit_code,
             0);
-  const auto d = run_command({bin("maglev-rec"), "diff", fixed.string(), fused.string(), "--json"}, seconds(120));
+  const auto d = run_command({bin("maglev-rec"), "diff", fixed.string(), fused.string(), "--json"},
+                             seconds(120));
   const auto report = nlohmann::json::parse(d.out);
   for (const auto& topic : report["topics"]) {
     EXPECT_EQ(topic["only_in_a"], 0) << topic["topic"];
@@ -420,15 +457,16 @@ TEST_F(BadFiles, InfoExportAndReplayNameTheByteOffsetAndWhatWasExpected) {
     EXPECT_EQ(info.exit_code, 2);
     const std::string info_text = info.out + info.err;
     EXPECT_NE(info_text.find("byte "), std::string::npos) << info_text;
-    const auto exported = run_command({bin("maglev-rec"), "export", file.string(), "--topic", "bogie/truth", "--csv",
-                                       dir_.path("x.csv").string()},
+    const auto exported = run_command({bin("maglev-rec"), "export", file.string(), "--topic",
+                                       "bogie/truth", "--csv", dir_.path("x.csv").string()},
                                       seconds(30));
     EXPECT_EQ(exported.exit_code, 2);
     EXPECT_NE(exported.err.find("byte "), std::string::npos) << exported.err;
-    EXPECT_TRUE(std::any_of(expected.begin(), expected.end(),
-                            [&](const std::string& e) { return exported.err.find(e) != std::string::npos; }))
-        << exported.err;
-    const auto replay = run_command({bin("maglev-replay"), file.string(), "--wait-readers", "0"}, seconds(30));
+    EXPECT_TRUE(std::any_of(expected.begin(), expected.end(), [&](const std::string& e) {
+      return exported.err.find(e) != std::string::npos;
+    })) << exported.err;
+    const auto replay =
+        run_command({bin("maglev-replay"), file.string(), "--wait-readers", "0"}, seconds(30));
     EXPECT_NE(replay.exit_code, 0);
     EXPECT_NE(replay.err.find("byte "), std::string::npos) << replay.err;
   }
@@ -438,7 +476,8 @@ TEST_F(BadFiles, RecoverSalvagesWhatIsValid) {
   for (const auto& file : {truncated_, flipped_}) {
     SCOPED_TRACE(file.filename().string());
     const auto out = dir_.path(file.stem().string() + "-fixed.mcap");
-    const auto r = run_command({bin("maglev-rec"), "recover", file.string(), out.string()}, seconds(60));
+    const auto r =
+        run_command({bin("maglev-rec"), "recover", file.string(), out.string()}, seconds(60));
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("damage: byte "), std::string::npos) << r.out;
     const auto info = run_command({bin("maglev-rec"), "info", out.string(), "--json"}, seconds(30));
@@ -448,14 +487,17 @@ TEST_F(BadFiles, RecoverSalvagesWhatIsValid) {
     EXPECT_GT(j["messages"].get<int>(), 0);
     EXPECT_LT(j["messages"].get<int>(), 28600);
     // The salvaged part equals the original where both have samples.
-    const auto d = run_command({bin("maglev-rec"), "diff", out.string(), recorded_run().recording.string(), "--json"},
-                               seconds(60));
+    const auto d = run_command(
+        {bin("maglev-rec"), "diff", out.string(), recorded_run().recording.string(), "--json"},
+        seconds(60));
     for (const auto& topic : nlohmann::json::parse(d.out)["topics"]) {
       EXPECT_EQ(topic["only_in_a"], 0);
       EXPECT_TRUE(topic["first_step"].is_null());
     }
   }
-  const auto r = run_command({bin("maglev-rec"), "recover", not_mcap_.string(), dir_.path("n.mcap").string()}, seconds(30));
+  const auto r =
+      run_command({bin("maglev-rec"), "recover", not_mcap_.string(), dir_.path("n.mcap").string()},
+                  seconds(30));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("not an MCAP file"), std::string::npos) << r.err;
 }
@@ -464,25 +506,32 @@ TEST(Replay, TheReadmeRegressionWorkflowRunsAsWritten) {
   // In a scratch working directory, as a user would from the repository root.
   TempDir dir;
   std::filesystem::create_directories(dir.path("scenarios"));
-  std::filesystem::copy_file(scenario("bogie_damped.pbtxt"), dir.path("scenarios/bogie_damped.pbtxt"));
-  std::filesystem::copy_file(scenario("rerun_bogie_controller.pbtxt"), dir.path("scenarios/rerun_bogie_controller.pbtxt"));
+  std::filesystem::copy_file(scenario("bogie_damped.pbtxt"),
+                             dir.path("scenarios/bogie_damped.pbtxt"));
+  std::filesystem::copy_file(scenario("rerun_bogie_controller.pbtxt"),
+                             dir.path("scenarios/rerun_bogie_controller.pbtxt"));
   const std::string domain = std::to_string(test_domain(26));
-  const std::string script = "cd " + dir.path("").string() + " && mkdir -p out && " + bin("maglev-run") +
-                             " scenarios/bogie_damped.pbtxt --fused --record out/base.mcap && " + bin("maglev-run") +
-                             " scenarios/rerun_bogie_controller.pbtxt --domain " + domain + " && " + bin("maglev-rec") +
-                             " diff out/base.mcap out/rerun.mcap --topic bogie/coil_command";
+  const std::string script =
+      "cd " + dir.path("").string() + " && mkdir -p out && " + bin("maglev-run") +
+      " scenarios/bogie_damped.pbtxt --fused --record out/base.mcap && " + bin("maglev-run") +
+      " scenarios/rerun_bogie_controller.pbtxt --domain " + domain + " && " + bin("maglev-rec") +
+      " diff out/base.mcap out/rerun.mcap --topic bogie/coil_command";
   const auto r = run_command({"/bin/sh", "-c", script}, seconds(180));
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("bogie/coil_command: 3000 samples compared — equal"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bogie/coil_command: 3000 samples compared — equal"), std::string::npos)
+      << r.out;
 }
 
 // Flattens a decoded JSON message into "stamp.step" / "gap_m[2]" paths, as `export` names
 // its columns.
-void flatten_json(const nlohmann::json& value, const std::string& path, std::map<std::string, std::string>& out) {
+void flatten_json(const nlohmann::json& value, const std::string& path,
+                  std::map<std::string, std::string>& out) {
   if (value.is_object()) {
-    for (const auto& [key, child] : value.items()) flatten_json(child, path.empty() ? key : path + "." + key, out);
+    for (const auto& [key, child] : value.items())
+      flatten_json(child, path.empty() ? key : path + "." + key, out);
   } else if (value.is_array()) {
-    for (std::size_t i = 0; i < value.size(); ++i) flatten_json(value[i], path + "[" + std::to_string(i) + "]", out);
+    for (std::size_t i = 0; i < value.size(); ++i)
+      flatten_json(value[i], path + "[" + std::to_string(i) + "]", out);
   } else {
     out[path] = value.is_string() ? value.get<std::string>() : value.dump();
   }
@@ -494,12 +543,12 @@ TEST(IndependentCheck, OfficialNodeReaderAndFoxgloveDecoderAgreeWithMaglevRec) {
   ASSERT_TRUE(std::filesystem::exists(tools / "node_modules" / "@mcap" / "core"))
       << "the Node packages are missing: scripts/setup installs them (npm ci in tools/node)";
   // @mcap/core's indexed and stream readers: CRCs, summary, statistics, DataEnd.
-  const auto readable = run_command({"node", (tools / "check_mcap_readable.mjs").string(), run.recording.string()},
-                                    seconds(120));
+  const auto readable = run_command(
+      {"node", (tools / "check_mcap_readable.mjs").string(), run.recording.string()}, seconds(120));
   ASSERT_EQ(readable.exit_code, 0) << readable.out << readable.err;
   // Decode every message with @foxglove/omgidl-serialization.
-  const auto decoded = run_command({"node", (tools / "check_recording.mjs").string(), run.recording.string(),
-                                    "bogie/truth", "bogie/gaps"},
+  const auto decoded = run_command({"node", (tools / "check_recording.mjs").string(),
+                                    run.recording.string(), "bogie/truth", "bogie/gaps"},
                                    seconds(180));
   ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
   const auto node = nlohmann::json::parse(decoded.out);
@@ -507,13 +556,15 @@ TEST(IndependentCheck, OfficialNodeReaderAndFoxgloveDecoderAgreeWithMaglevRec) {
   const auto info = nlohmann::json::parse(
       run_command({bin("maglev-rec"), "info", run.recording.string(), "--json"}, seconds(30)).out);
   for (const auto& topic : info["topics"])
-    EXPECT_EQ(node["topics"][topic["topic"].get<std::string>()]["messages"], topic["messages"]) << topic["topic"];
+    EXPECT_EQ(node["topics"][topic["topic"].get<std::string>()]["messages"], topic["messages"])
+        << topic["topic"];
   // Values equal `maglev-rec export`, field by field, sample by sample, exactly.
   TempDir dir;
   for (const std::string topic : {"bogie/truth", "bogie/gaps"}) {
     SCOPED_TRACE(topic);
     const auto csv = dir.path("export.csv");
-    ASSERT_EQ(run_command({bin("maglev-rec"), "export", run.recording.string(), "--topic", topic, "--csv", csv.string()},
+    ASSERT_EQ(run_command({bin("maglev-rec"), "export", run.recording.string(), "--topic", topic,
+                           "--csv", csv.string()},
                           seconds(60))
                   .exit_code,
               0);
@@ -532,7 +583,8 @@ TEST(IndependentCheck, OfficialNodeReaderAndFoxgloveDecoderAgreeWithMaglevRec) {
       const auto cells = csv_row(line);
       for (std::size_t c = 1; c < columns.size(); ++c) {
         ASSERT_TRUE(fields.count(columns[c])) << "Foxglove's decoder has no field " << columns[c];
-        EXPECT_EQ(std::stod(fields[columns[c]]), std::stod(cells[c])) << columns[c] << " at row " << row;
+        EXPECT_EQ(std::stod(fields[columns[c]]), std::stod(cells[c]))
+            << columns[c] << " at row " << row;
         ++compared;
       }
       ++row;
