@@ -12,6 +12,7 @@
 
 #include <array>
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -47,7 +48,7 @@ struct BridgeSetup {
   // Every reader of maggy/field reads only steps that are multiples of this (the gcd of their
   // periods; 1 when a reader takes every step, or the recorder reads the topics themselves):
   // those records of a read are written first, so a 1 kHz controller gets the freshest record
-  // of a burst without waiting for the four before it.
+  // of a burst without waiting for the four before it, and the others after its answer.
   std::uint32_t lead_stride = 1;
   rig::RigBridgeConfig config;
 };
@@ -134,6 +135,8 @@ class RigBridge final : public runtime::LockstepTask {
 
   // Under io_mutex_: the line's write side, the gate, and the timing statistics.
   mutable std::mutex io_mutex_;
+  std::condition_variable command_sent_;  // a command packet went out
+  std::int64_t last_command_step_ = -1;   // the step of the latest one
   rig::CommandGate gate_;
   std::array<Arrival, 8192> arrivals_{};
   rig::LatencyHistogram command_latency_;  // record in → command out: the figure that matters
