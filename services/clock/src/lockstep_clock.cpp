@@ -37,6 +37,7 @@ struct ParticipantRecord {
   std::uint64_t samples = 0;
   std::string detail;
   std::string summary_json;
+  std::string live_json;
   InstanceHandle_t writer;
 };
 
@@ -82,7 +83,11 @@ class Clock final : public DataReaderListener {
       record.samples = status.samples_published();
       record.detail = status.detail();
       record.writer = info.publication_handle;
-      if (!status.summary_json().empty()) record.summary_json = status.summary_json();
+      if (!status.summary_json().empty()) {
+        // RUNNING carries live figures (the rig's pacing); DONE the final partial summary.
+        (status.state() == control::RUNNING ? record.live_json : record.summary_json) =
+            status.summary_json();
+      }
     }
     if (running_ && !options_.real_time) extend_grant_locked();
     changed_.notify_all();
@@ -163,7 +168,8 @@ class Clock final : public DataReaderListener {
       nlohmann::json line = {{"step", step + 1},           {"total", total},
                              {"sim_time_s", sim_s},        {"wall_time_s", wall_s},
                              {"steps_per_s", steps_per_s}, {"real_time_factor", rtf}};
-      if (options_.real_time) line["pacing"] = pacing_json_locked();
+      if (options_.real_time)
+        line["pacing"] = options_.rig_drives_steps ? rig_pacing_locked(true) : pacing_json_locked();
       options_.on_progress(line);
     } else {
       spdlog::info("step {}/{} ({:.0f} %), sim {:.3f} s, {:.0f} steps/s, {:.2f}x real time",
@@ -204,11 +210,13 @@ class Clock final : public DataReaderListener {
             {"overruns", pacing_overruns_}};
   }
 
-  // With the rig driving: the bridge's account of the records' arrival (its DONE summary).
-  nlohmann::json rig_pacing_locked() const {
+  // With the rig driving: the bridge's account of the records' arrival (its DONE summary, or
+  // while running its latest live figures).
+  nlohmann::json rig_pacing_locked(bool live = false) const {
     for (const auto& [name, record] : table_) {
-      if (record.summary_json.empty()) continue;
-      const auto summary = nlohmann::json::parse(record.summary_json, nullptr, false);
+      const std::string& text = live ? record.live_json : record.summary_json;
+      if (text.empty()) continue;
+      const auto summary = nlohmann::json::parse(text, nullptr, false);
       if (summary.is_discarded() || !summary.contains("rig")) continue;
       for (const auto& [bridge, rig] : summary["rig"].items())
         if (rig.contains("pacing")) return rig["pacing"];

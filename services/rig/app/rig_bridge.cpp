@@ -452,7 +452,6 @@ void RigBridge::log_progress() {
 }
 
 nlohmann::json RigBridge::rig_json_locked() const {
-  const nlohmann::json jitter = burst_jitter_.json(kLateUs);
   return {
       {"device", setup_.config.device},
       {"records_published", records_published_},
@@ -465,7 +464,7 @@ nlohmann::json RigBridge::rig_json_locked() const {
         {"resyncs", decoder_stats_.resyncs},
         {"bytes_discarded", decoder_stats_.bytes_discarded},
         {"skipped_samples", decoder_stats_.skipped_samples}}},
-      {"burst_jitter", jitter},
+      {"burst_jitter", burst_jitter_.json(kLateUs)},
       {"command_latency", command_latency_.json(kLateUs)},
       {"command_latency_parts",
        {{"record_to_field_written", latency_in_.json(kLateUs)},
@@ -478,13 +477,28 @@ nlohmann::json RigBridge::rig_json_locked() const {
       {"ignored_commands", gate_.ignored_commands()},
       {"command_timeouts", gate_.timeouts()},
       // The clock reports this as the run's real-time pacing: the rig drives the steps.
-      {"pacing",
-       {{"source", "rig"},
-        {"grants", jitter["count"]},
-        {"jitter_p50_us", jitter["p50_us"]},
-        {"jitter_p99_us", jitter["p99_us"]},
-        {"jitter_max_us", jitter["max_us"]},
-        {"overruns", late_bursts_}}}};
+      {"pacing", pacing_json_locked()}};
+}
+
+nlohmann::json RigBridge::pacing_json_locked() const {
+  const nlohmann::json jitter = burst_jitter_.json(kLateUs);
+  return {{"source", "rig"},
+          {"grants", jitter["count"]},
+          {"jitter_p50_us", jitter["p50_us"]},
+          {"jitter_p99_us", jitter["p99_us"]},
+          {"jitter_max_us", jitter["max_us"]},
+          {"overruns", late_bursts_}};
+}
+
+std::string RigBridge::live_json() {
+  // The clock's progress line shows it; twice a second is plenty.
+  const std::int64_t now = steady_ns();
+  if (now < next_live_ns_) return {};
+  next_live_ns_ = now + 500'000'000;
+  const std::lock_guard lock(io_mutex_);
+  nlohmann::json live;
+  live["rig"][setup_.name]["pacing"] = pacing_json_locked();
+  return live.dump();
 }
 
 std::string RigBridge::summary_json() const {

@@ -72,6 +72,7 @@ class RigBridge final : public runtime::LockstepTask {
   std::uint64_t digest() const override { return digest_.value(); }
   std::uint64_t samples_published() const override { return samples_published_; }
   std::string summary_json() const override;
+  std::string live_json() override;
   void before_report() override;
   void on_end(runtime::RunEnd how, const std::string& why) override;
 
@@ -106,7 +107,8 @@ class RigBridge final : public runtime::LockstepTask {
   void safety_loop();  // the command timeout, every 1 ms, whatever the serial thread does
   void tick_gate(std::int64_t now_ns);
   void log_progress();
-  nlohmann::json rig_json_locked() const;  // io_mutex_ held
+  nlohmann::json rig_json_locked() const;     // io_mutex_ held
+  nlohmann::json pacing_json_locked() const;  // io_mutex_ held
 
   BridgeSetup setup_;
   const rig_io::SerialPort& port_;
@@ -132,6 +134,7 @@ class RigBridge final : public runtime::LockstepTask {
   std::int64_t last_batch_arrival_ns_ = 0;
   std::uint64_t last_batch_elapsed_us_ = 0;
   bool have_batch_ = false;
+  std::int64_t next_live_ns_ = 0;
 
   // Under io_mutex_: the line's write side, the gate, and the timing statistics.
   mutable std::mutex io_mutex_;

@@ -144,6 +144,8 @@ void LockstepSession::report_locked(int state, const std::string& detail) {
                                             {"lateness_max_us", sorted.back()}};
     }
     status.summary_json(summary.dump());
+  } else if (state == control::RUNNING) {
+    status.summary_json(task_.live_json());
   }
   last_reported_ = task_.completed_step();
   if (!status_writer_->write(&status))

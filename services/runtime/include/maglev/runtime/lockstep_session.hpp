@@ -33,6 +33,9 @@ class LockstepTask {
   virtual std::uint64_t digest() const { return 0; }
   virtual std::uint64_t samples_published() const { return 0; }
   virtual std::string summary_json() const { return {}; }
+  // Figures for the clock's live progress line (JSON, e.g. the rig's pacing), sent with a
+  // RUNNING status; "" when there is nothing new.
+  virtual std::string live_json() { return {}; }
   // Called just before each progress report: what the task reports as complete must have
   // left it (the recorder's batches).
   virtual void before_report() {}
