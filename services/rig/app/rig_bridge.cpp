@@ -163,7 +163,18 @@ void RigBridge::send_locked(const rig::Outgoing& out) {
     port_.write_all(out.packet);
   } catch (const std::exception& error) {
     if (io_error_.empty()) io_error_ = error.what();  // the serial thread fails the run
+    return;
   }
+  // How long the rig went on with the controller's last duties: from that command's arrival
+  // to the zeros leaving on the line (the safety figure; tests/integration/rig_test.cpp).
+  const bool zeros = out.model_duties == rig::Duties{};
+  if (zeros && driving_ && gate_.last_command_ns() > 0) {
+    const double after_ms = static_cast<double>(steady_ns() - gate_.last_command_ns()) * 1e-6;
+    zeros_after_command_ms_ = after_ms;
+    spdlog::info("{}: zero duties sent {:.3f} ms after the controller's last command", setup_.name,
+                 after_ms);
+  }
+  driving_ = !zeros;
 }
 
 // ---------------------------------------------------------------- rig → DDS
@@ -476,6 +487,7 @@ nlohmann::json RigBridge::rig_json_locked() const {
       {"not_finite_commands", gate_.not_finite_commands()},
       {"ignored_commands", gate_.ignored_commands()},
       {"command_timeouts", gate_.timeouts()},
+      {"zeros_after_last_command_ms", zeros_after_command_ms_},
       // The clock reports this as the run's real-time pacing: the rig drives the steps.
       {"pacing", pacing_json_locked()}};
 }

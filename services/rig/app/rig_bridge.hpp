@@ -141,6 +141,8 @@ class RigBridge final : public runtime::LockstepTask {
   std::condition_variable command_sent_;  // a command packet went out
   std::int64_t last_command_step_ = -1;   // the step of the latest one
   rig::CommandGate gate_;
+  bool driving_ = false;                // the last packet sent carried non-zero duties
+  double zeros_after_command_ms_ = -1;  // the latest zeros, after the last command (−1: none)
   std::array<Arrival, 8192> arrivals_{};
   rig::LatencyHistogram command_latency_;  // record in → command out: the figure that matters
   rig::LatencyHistogram latency_in_;       // record in → its field sample written
