@@ -1,7 +1,5 @@
 #include "model_cli.hpp"
 
-#include "maglev/core/parse_number.hpp"
-
 #include <charconv>
 #include <cmath>
 #include <complex>
@@ -12,6 +10,7 @@
 #include <vector>
 
 #include "maglev/core/component.hpp"
+#include "maglev/core/parse_number.hpp"
 #include "maglev/maggy/equilibrium.hpp"
 #include "maglev/maggy/maggy_model.hpp"
 
@@ -44,33 +43,16 @@ struct ParsedArgs {
 };
 
 double parse_double(const std::string& text, const std::string& option) {
-  if (const auto value = maglev::parse_finite_double(text)) return *value;
-  throw CliError("option " + option + ": expected a finite number, got '" + text + "'");
+  return option_double<CliError>(text, option);
 }
 
 int parse_int(const std::string& text, const std::string& option, int minimum) {
-  const auto value = maglev::parse_int(text);
-  if (!value || *value < minimum)
-    throw CliError("option " + option + ": expected an integer >= " + std::to_string(minimum) +
-                   ", got '" + text + "'");
-  return *value;
+  return option_int<CliError>(text, option, minimum);
 }
 
 std::vector<double> parse_list(const std::string& text, const std::string& option,
                                std::size_t count, const char* what) {
-  std::vector<double> values;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    values.push_back(parse_double(text.substr(start, comma - start), option));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (values.size() != count)
-    throw CliError("option " + option + ": expected " + std::to_string(count) +
-                   " comma-separated numbers (" + what + "), got " + std::to_string(values.size()) +
-                   " in '" + text + "'");
-  return values;
+  return option_list<CliError>(text, option, count, what);
 }
 
 template <class Enum>

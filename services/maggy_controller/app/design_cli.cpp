@@ -51,32 +51,18 @@ std::string usage() {
 }
 
 double parse_double(const std::string& text, const std::string& option) {
-  if (const auto value = maglev::parse_finite_double(text)) return *value;
-  throw CliError("option " + option + ": expected a finite number, got '" + text + "'");
+  return option_double<CliError>(text, option);
 }
 
 int parse_int(const std::string& text, const std::string& option, int minimum) {
-  const auto value = maglev::parse_int(text);
-  if (!value || *value < minimum)
-    throw CliError("option " + option + ": expected an integer >= " + std::to_string(minimum) +
-                   ", got '" + text + "'");
-  return *value;
+  return option_int<CliError>(text, option, minimum);
 }
 
+// Exactly `count` positive numbers (every design weight is one).
 std::vector<double> parse_list(const std::string& text, const std::string& option,
                                std::size_t count) {
-  std::vector<double> values;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    values.push_back(parse_double(text.substr(start, comma - start), option));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (values.size() != count)
-    throw CliError("option " + option + ": expected " + std::to_string(count) +
-                   " comma-separated numbers (" + kOptions.at(option) + "), got " +
-                   std::to_string(values.size()));
+  const std::vector<double> values =
+      option_list<CliError>(text, option, count, kOptions.at(option));
   for (const double v : values)
     if (!(v > 0.0)) throw CliError("option " + option + ": every value must be > 0");
   return values;
@@ -130,7 +116,8 @@ Request parse(std::span<const std::string> args) {
       throw CliError("option --model: expected fast|accurate, got '" + *v + "'");
   }
   if (const auto v = get("--points")) r.model.points = parse_int(*v, "--points", 4);
-  if (const auto v = get("--bias-current")) r.model.bias_current_a = parse_double(*v, "--bias-current");
+  if (const auto v = get("--bias-current"))
+    r.model.bias_current_a = parse_double(*v, "--bias-current");
   if (const auto v = get("--inertia")) {
     if (*v == "seed")
       r.params.magnet.inertia_kg_m2 =
