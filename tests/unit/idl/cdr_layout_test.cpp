@@ -2,9 +2,6 @@
 // fastddsgen-generated code through Fast CDR 1.0 and decoded with the parsed IDL. Variants
 // change string and sequence lengths so that each member meets every alignment situation.
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <charconv>
@@ -14,36 +11,20 @@
 
 #include "cdr_layoutPubSubTypes.h"
 #include "maglev/idl/decoder.hpp"
+#include "published_bytes.hpp"
 #include "test_support.hpp"
 
 namespace maglev::idl {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
+using test::Bytes;
 
 TypeLibrary layout_library() {
   return TypeLibrary::parse_file(test::kSourceDir / "tests/unit/idl/data/cdr_layout.idl");
 }
 
-template <class PubSubType, class Data>
-Bytes publish(Data& data) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&data)());
-  EXPECT_TRUE(type.serialize(&data, &payload));
-  return Bytes(payload.data, payload.data + payload.length);
-}
-
-template <class Data>
-Bytes publish_big_endian(const Data& data) {
-  std::vector<char> buffer(64 * 1024);
-  eprosima::fastcdr::FastBuffer fast_buffer(buffer.data(), buffer.size());
-  eprosima::fastcdr::Cdr cdr(fast_buffer, eprosima::fastcdr::Cdr::BIG_ENDIANNESS,
-                             eprosima::fastcdr::Cdr::DDS_CDR);
-  cdr.serialize_encapsulation();
-  data.serialize(cdr);
-  return Bytes(buffer.begin(),
-               buffer.begin() + static_cast<std::ptrdiff_t>(cdr.getSerializedDataLength()));
-}
+using test::publish;
+using test::publish_big_endian;
 
 std::string number(double value) {
   char text[64];

@@ -1,9 +1,6 @@
 // The decisive check: samples serialised by the product's fastddsgen-generated types (Fast CDR
 // 1.0, as Fast DDS 2.9 publishes them) decode to the same values, field by field.
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -13,34 +10,16 @@
 #include "maglev/idl/decoder.hpp"
 #include "maglev_bogiePubSubTypes.h"
 #include "maglev_commonPubSubTypes.h"
+#include "published_bytes.hpp"
 #include "test_support.hpp"
 
 namespace maglev::idl {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
+using test::Bytes;
 
-// What PubSubType::serialize puts in the payload that DDS sends (and a recorder stores).
-template <class PubSubType, class Data>
-Bytes publish(Data& data) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&data)());
-  EXPECT_TRUE(type.serialize(&data, &payload));
-  return Bytes(payload.data, payload.data + payload.length);
-}
-
-// The same with Fast CDR writing big-endian (as a big-endian host would publish).
-template <class Data>
-Bytes publish_big_endian(const Data& data) {
-  std::vector<char> buffer(64 * 1024);
-  eprosima::fastcdr::FastBuffer fast_buffer(buffer.data(), buffer.size());
-  eprosima::fastcdr::Cdr cdr(fast_buffer, eprosima::fastcdr::Cdr::BIG_ENDIANNESS,
-                             eprosima::fastcdr::Cdr::DDS_CDR);
-  cdr.serialize_encapsulation();
-  data.serialize(cdr);
-  return Bytes(buffer.begin(),
-               buffer.begin() + static_cast<std::ptrdiff_t>(cdr.getSerializedDataLength()));
-}
+using test::publish;
+using test::publish_big_endian;
 
 void fill_stamp(maglev::StepStamp& stamp) {
   stamp.run_id(0xA1B2C3D4u);
