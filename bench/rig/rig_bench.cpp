@@ -110,9 +110,11 @@ int main(int argc, char** argv) {
         control["peak_lateral_mm"].get<double>(),
         control["rms_lateral_last_0_5_s_mm"].get<double>());
     std::printf(
-        "  decoder: %llu resyncs, %llu samples lost; %llu commands, %llu clamped, %llu timeouts\n",
+        "  decoder: %llu resyncs, %llu samples lost on the line (%lld steps of the run without a "
+        "record); %llu commands, %llu clamped, %llu timeouts\n",
         static_cast<unsigned long long>(rig["decoder"]["resyncs"].get<std::uint64_t>()),
         static_cast<unsigned long long>(rig["decoder"]["skipped_samples"].get<std::uint64_t>()),
+        static_cast<long long>(rig["steps_without_record"].get<std::int64_t>()),
         static_cast<unsigned long long>(rig["commands"].get<std::uint64_t>()),
         static_cast<unsigned long long>(rig["clamped_commands"].get<std::uint64_t>()),
         static_cast<unsigned long long>(rig["command_timeouts"].get<std::uint64_t>()));

@@ -198,6 +198,9 @@ TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
   const auto steps = static_cast<std::uint64_t>(duration_s / 2e-4 + 0.5);
   EXPECT_EQ(summary["steps"], steps);
   EXPECT_EQ(summary["realtime_clock"]["source"], "rig");
+  const auto& bridge = summary["metrics"]["rig"]["bridge"];
+  EXPECT_EQ(bridge["command_timeouts"], 0) << bridge.dump(2);  // a healthy run never trips it
+  EXPECT_EQ(bridge["steps_without_record"], 0) << bridge.dump(2);
   expect_recording_opens(dir.path("rig.mcap"), steps);
 }
 

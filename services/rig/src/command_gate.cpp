@@ -62,7 +62,7 @@ std::optional<Outgoing> CommandGate::on_command(const PwmDuties& command, std::i
 }
 
 std::optional<Outgoing> CommandGate::on_tick(std::int64_t now_ns) {
-  if (!started_ || ended_) return std::nullopt;
+  if (!started_ || ended_ || commands_ == 0) return std::nullopt;
   if (!safe_) {
     if (now_ns - last_command_ns_ <= options_.command_timeout_ns) return std::nullopt;
     safe_ = true;

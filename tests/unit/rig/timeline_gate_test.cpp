@@ -68,22 +68,24 @@ TEST(CommandGate, ZerosAfterTheTimeoutRepeatedUntilCommandsResume) {
   CommandGate gate(options);
   EXPECT_FALSE(gate.on_command(command(5, 5, 5, 5), 0));  // before the start: nothing passes
   gate.start(0);
-  EXPECT_FALSE(gate.on_tick(20'000'000));  // exactly at the limit: not yet
-  const auto zeros = gate.on_tick(20'000'001);
+  EXPECT_FALSE(gate.on_tick(500'000'000));  // no command yet: the coils are off, nothing to time
+  EXPECT_TRUE(gate.on_command(command(5, 5, 5, 5), 500'000'000));
+  EXPECT_FALSE(gate.on_tick(520'000'000));  // exactly at the limit: not yet
+  const auto zeros = gate.on_tick(520'000'001);
   ASSERT_TRUE(zeros);
   EXPECT_EQ(zeros->packet, encode_command({}));
   EXPECT_EQ(gate.take_event(), GateEvent::kTimeout);
   EXPECT_TRUE(gate.safe_state());
   EXPECT_EQ(gate.flags(), pwm_status::kSafeState);
-  EXPECT_FALSE(gate.on_tick(30'000'000));
-  EXPECT_TRUE(gate.on_tick(70'000'001));  // repeated: a lost byte cannot leave the coils on
+  EXPECT_FALSE(gate.on_tick(530'000'000));
+  EXPECT_TRUE(gate.on_tick(570'000'001));  // repeated: a lost byte cannot leave the coils on
   EXPECT_EQ(gate.take_event(), GateEvent::kNone);
-  EXPECT_TRUE(gate.on_command(command(7, 7, 7, 7), 80'000'000));
+  EXPECT_TRUE(gate.on_command(command(7, 7, 7, 7), 580'000'000));
   EXPECT_EQ(gate.take_event(), GateEvent::kResumed);
   EXPECT_FALSE(gate.safe_state());
   EXPECT_EQ(gate.timeouts(), 1U);
   // Commands keep it alive.
-  for (std::int64_t t = 81'000'000; t < 200'000'000; t += 5'000'000) {
+  for (std::int64_t t = 581'000'000; t < 700'000'000; t += 5'000'000) {
     EXPECT_TRUE(gate.on_command(command(1, 1, 1, 1), t));
     EXPECT_FALSE(gate.on_tick(t + 1'000'000));
   }
@@ -94,6 +96,7 @@ TEST(CommandGate, LatchedSafeStateAndTheEndIgnoreLaterCommands) {
   options.latch_safe_state = true;
   CommandGate gate(options);
   gate.start(0);
+  EXPECT_TRUE(gate.on_command(command(3, 3, 3, 3), 1'000'000));
   ASSERT_TRUE(gate.on_tick(25'000'000));
   EXPECT_FALSE(gate.on_command(command(9, 9, 9, 9), 26'000'000));
   CommandGate ended(GateOptions{});

@@ -44,7 +44,10 @@ class CommandGate {
   // The duties that would go out for `command` (clamped, ordered, marker-safe).
   Outgoing sanitize(const PwmDuties& command) const;
 
-  // The run starts: the command timeout counts from now.
+  // The run starts: commands pass from now. The timeout is armed by the first command: until
+  // then the coils are at the zeros sent at the start, and a controller slow to its first step
+  // (its first sample, its estimator's start) must not trip — or, latched, end — the run. A
+  // controller that never commands is the clock's stall timeout's to catch.
   void start(std::int64_t now_ns);
   // A command from the controller: the packet to write, or nothing (not started, ended, or
   // latched in the safe state).
