@@ -68,6 +68,22 @@ endfunction()
 
 enable_testing()
 
+# Unit tests: one GoogleTest binary (build/tests/NAME) per folder tests/unit/DIR, built once it
+# has sources; SOURCES adds files from elsewhere (an app's CLI under test).
+function(maglev_unit_test name dir)
+  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/${dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources} ${ARG_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  maglev_warnings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 300)
+endfunction()
+
 add_subdirectory(idl)
 add_subdirectory(core)
 add_subdirectory(plant)

@@ -1,18 +1,5 @@
-# Unit tests: one GoogleTest binary per folder of tests/unit/ (built once it has sources).
-function(maglev_unit_test name dir)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${dir}/*.cpp)
-  if(NOT sources)
-    return()
-  endif()
-  add_executable(${name} ${sources})
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
-  maglev_warnings(${name})
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 300)
-endfunction()
-
+# Unit tests (maglev_unit_test, top-level CMakeLists.txt); the libraries in folders of their
+# own register theirs next to the library.
 maglev_unit_test(unit_core core LIBS maglev_core)
 maglev_unit_test(unit_plant plant LIBS maglev_plant_bogie)
 maglev_unit_test(unit_sensors sensors LIBS maglev_sensors)

@@ -46,15 +46,10 @@ target_link_libraries(maglev-model PRIVATE maglev_maggy maglev_scenario nlohmann
 maggy_warnings(maglev-model)
 
 # Unit tests (build/tests/unit_maggy), from tests/unit/maggy/.
-file(GLOB maggy_test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/maggy/*.cpp)
-if(maggy_test_sources)
-  add_executable(unit_maggy ${maggy_test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/app/model_cli.cpp)
-  set_target_properties(unit_maggy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+maglev_unit_test(unit_maggy maggy SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/model_cli.cpp
+  LIBS maglev_maggy nlohmann_json::nlohmann_json)
+if(TARGET unit_maggy)
   target_include_directories(unit_maggy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
-  target_link_libraries(unit_maggy PRIVATE maglev_maggy nlohmann_json::nlohmann_json
-    GTest::gtest GTest::gtest_main)
   target_compile_options(unit_maggy PRIVATE -O2)
   maggy_warnings(unit_maggy)
-  add_test(NAME unit_maggy COMMAND unit_maggy)
-  set_tests_properties(unit_maggy PROPERTIES LABELS unit TIMEOUT 300)
 endif()

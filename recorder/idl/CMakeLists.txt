@@ -24,12 +24,6 @@ if(unit_idl_sources)
   target_link_libraries(maglev_idl_layout_types PUBLIC fastcdr fastrtps)
   target_compile_options(maglev_idl_layout_types PRIVATE -w)
 
-  add_executable(unit_idl ${unit_idl_sources})
-  set_target_properties(unit_idl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(unit_idl PRIVATE maglev_idl_dynamic maglev_idl maglev_idl_layout_types
-    GTest::gtest GTest::gtest_main)
+  maglev_unit_test(unit_idl idl LIBS maglev_idl_dynamic maglev_idl maglev_idl_layout_types)
   target_compile_definitions(unit_idl PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  maglev_warnings(unit_idl)
-  add_test(NAME unit_idl COMMAND unit_idl)
-  set_tests_properties(unit_idl PROPERTIES LABELS unit TIMEOUT 300)
 endif()

@@ -12,12 +12,4 @@ target_link_libraries(maglev_mcap PRIVATE PkgConfig::LZ4 PkgConfig::ZSTD PkgConf
 maglev_warnings(maglev_mcap)
 
 # Unit tests (tests/unit/mcap); registered here so the library's folder owns its wiring.
-file(GLOB unit_mcap_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/mcap/*.cpp)
-if(unit_mcap_sources)
-  add_executable(unit_mcap ${unit_mcap_sources})
-  set_target_properties(unit_mcap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(unit_mcap PRIVATE maglev_mcap GTest::gtest GTest::gtest_main)
-  maglev_warnings(unit_mcap)
-  add_test(NAME unit_mcap COMMAND unit_mcap)
-  set_tests_properties(unit_mcap PROPERTIES LABELS unit TIMEOUT 300)
-endif()
+maglev_unit_test(unit_mcap mcap LIBS maglev_mcap)

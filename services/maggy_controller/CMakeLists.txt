@@ -35,19 +35,12 @@ target_compile_definitions(maglev-design PRIVATE MAGLEV_VERSION="${MAGLEV_GIT_DE
 maggy_controller_warnings(maglev-design)
 
 # Unit tests (build/tests/unit_maggy_controller), from tests/unit/maggy_controller/.
-file(GLOB maggy_controller_test_sources CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/tests/unit/maggy_controller/*.cpp)
-if(maggy_controller_test_sources)
-  add_executable(unit_maggy_controller ${maggy_controller_test_sources}
-    ${CMAKE_CURRENT_SOURCE_DIR}/app/design_cli.cpp)
-  set_target_properties(unit_maggy_controller PROPERTIES
-    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+maglev_unit_test(unit_maggy_controller maggy_controller
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/design_cli.cpp
+  LIBS maglev_maggy_controller maglev_hbridge maglev_field_sensors)
+if(TARGET unit_maggy_controller)
   target_include_directories(unit_maggy_controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app)
-  target_link_libraries(unit_maggy_controller PRIVATE maglev_maggy_controller maglev_hbridge
-    maglev_field_sensors GTest::gtest GTest::gtest_main)
   # The closed-loop tests integrate the plant for seconds: optimise them even in Debug.
   target_compile_options(unit_maggy_controller PRIVATE -O2)
   maggy_controller_warnings(unit_maggy_controller)
-  add_test(NAME unit_maggy_controller COMMAND unit_maggy_controller)
-  set_tests_properties(unit_maggy_controller PROPERTIES LABELS unit TIMEOUT 300)
 endif()
