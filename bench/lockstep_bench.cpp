@@ -124,6 +124,15 @@ class Pinger final : public DataReaderListener {
   bool done_ = false;
 };
 
+// The ping-pong pair: the run's default (local) transport, the bench's own run id.
+runtime::DdsSettings bench_dds(std::uint32_t domain) {
+  runtime::DdsSettings settings;
+  settings.domain_id = domain;
+  settings.run_id = kBenchRunId;
+  settings.qos_file = runtime::default_qos_file();
+  return settings;
+}
+
 template <class MatchedFn>
 bool wait_matched(MatchedFn matched, double timeout_s) {
   const auto start = SteadyClock::now();
@@ -135,7 +144,7 @@ bool wait_matched(MatchedFn matched, double timeout_s) {
 }
 
 int run_echo(std::uint32_t domain, double seconds) {
-  runtime::DdsContext dds("bench-echo", domain, kBenchRunId, runtime::default_qos_file());
+  runtime::DdsContext dds("bench-echo", bench_dds(domain));
   DataWriter* writer =
       dds.create_writer(dds.topic(kPongTopic, sample_type()), runtime::kDataWriterProfile);
   Echo echo(writer);
@@ -162,7 +171,7 @@ PingResult run_ping(std::uint32_t domain, std::size_t pings) {
   const auto self = runtime::executable_dir() / "maglev-bench-lockstep";
   launcher::ChildProcess echo("echo", {self.string(), "--role", "echo", "--domain",
                                        std::to_string(domain), "--echo-seconds", "120"});
-  runtime::DdsContext dds("bench-ping", domain, kBenchRunId, runtime::default_qos_file());
+  runtime::DdsContext dds("bench-ping", bench_dds(domain));
   DataWriter* writer =
       dds.create_writer(dds.topic(kPingTopic, sample_type()), runtime::kDataWriterProfile);
   const std::size_t warmup = std::max<std::size_t>(10, pings / 20);

@@ -1,8 +1,10 @@
+# Where a run's processes and DDS traffic go: settings, addresses, interfaces (no DDS in it).
+maglev_library(maglev_deployment ${CMAKE_CURRENT_SOURCE_DIR}/deployment)
 # Pure models hosted by service processes.
 maglev_library(maglev_amplifier ${CMAKE_CURRENT_SOURCE_DIR}/amplifier DEPS maglev_core)
 maglev_library(maglev_controller ${CMAKE_CURRENT_SOURCE_DIR}/controller DEPS maglev_core Eigen3::Eigen)
 # Scenario loading, validation, plan and component factory (shared by every process).
-maglev_library(maglev_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario DEPS maglev_core maglev_scenario_proto maglev_plant_bogie maglev_sensors maglev_amplifier maglev_controller maglev_recording maglev_maggy maglev_field_sensors maglev_hbridge maglev_maggy_controller)
+maglev_library(maglev_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario DEPS maglev_core maglev_deployment maglev_scenario_proto maglev_plant_bogie maglev_sensors maglev_amplifier maglev_controller maglev_recording maglev_maggy maglev_field_sensors maglev_hbridge maglev_maggy_controller)
 
 # The DDS runtime: codecs (model <-> IDL), participant host, QoS, CLI, process helpers.
 set(MAGLEV_QOS_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/runtime/qos/maglev_qos.xml)
@@ -22,7 +24,7 @@ add_custom_target(maglev_version_source
   BYPRODUCTS ${MAGLEV_VERSION_SOURCE}
   COMMENT "Version from git describe" VERBATIM)
 maglev_library(maglev_runtime ${CMAKE_CURRENT_SOURCE_DIR}/runtime
-  DEPS maglev_core maglev_idl spdlog::spdlog fastrtps fastcdr Threads::Threads)
+  DEPS maglev_core maglev_deployment maglev_idl spdlog::spdlog fastrtps fastcdr Threads::Threads)
 target_sources(maglev_runtime PRIVATE ${MAGLEV_EMBEDDED_IDL} ${MAGLEV_VERSION_SOURCE})
 add_dependencies(maglev_runtime maglev_version_source)
 target_compile_definitions(maglev_runtime PRIVATE MAGLEV_SOURCE_QOS_FILE="${MAGLEV_QOS_SOURCE}")
@@ -41,3 +43,5 @@ maglev_executable(maglev-amplifier ${CMAKE_CURRENT_SOURCE_DIR}/amplifier/app/mai
 maglev_executable(maglev-controller ${CMAKE_CURRENT_SOURCE_DIR}/controller/app/main.cpp maglev_participant)
 maglev_executable(maglev-clock ${CMAKE_CURRENT_SOURCE_DIR}/clock/app/main.cpp maglev_clock maglev_participant)
 maglev_executable(maglev-run ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/main.cpp maglev_launcher maglev_participant)
+target_sources(maglev-run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/progress_line.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/supervisor.cpp)

@@ -40,11 +40,12 @@ class RecorderTask final : public runtime::LockstepTask {
   RecorderTask(const scenario::LoadedScenario& loaded, const scenario::ScenarioPlan& plan,
                const participant::RunSettings& settings)
       : info_(launcher::recording_info(loaded, plan, settings, "distributed")),
-        run_id_(settings.run_id),
+        run_id_(settings.dds.run_id),
         order_(periods(info_), plan.total_steps - 1),
         writer_(launcher::record_options(*settings.record), info_) {
-    dds_ = std::make_unique<runtime::DdsContext>(scenario::kRecorderName, settings.domain_id,
-                                                 settings.run_id, settings.qos_file);
+    // A SUPER_CLIENT of a discovery server: it must learn every topic of the run.
+    dds_ = std::make_unique<runtime::DdsContext>(scenario::kRecorderName, settings.dds,
+                                                 runtime::DiscoveryRole::kSuperClient);
     for (std::size_t t = 0; t < info_.topics.size(); ++t) topic_index_[info_.topics[t].topic] = t;
     if (settings.record->batched) {
       // Every producer hands over what it published, one message per half window.
@@ -71,7 +72,7 @@ class RecorderTask final : public runtime::LockstepTask {
     const auto lockstep = scenario::effective_lockstep(loaded.scenario);
     session_ = std::make_unique<runtime::LockstepSession>(
         *dds_,
-        runtime::SessionOptions{scenario::kRecorderName, settings.run_id, lockstep.window_steps,
+        runtime::SessionOptions{scenario::kRecorderName, settings.dds.run_id, lockstep.window_steps,
                                 lockstep.ready_timeout_s, lockstep.stall_timeout_s},
         *this);
   }
@@ -207,13 +208,11 @@ class RecorderTask final : public runtime::LockstepTask {
 
 int main(int argc, char** argv) {
   return participant::guarded_main("maglev-recorder", [&]() -> int {
-    auto options = participant::run_setting_options();
-    options.insert({"scenario", "participant"});
-    const runtime::CommandLine args(argc, argv, options, {});
+    const auto args = participant::run_command_line(argc, argv, {"scenario", "participant"});
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
     const auto loaded = scenario::load_scenario(args.required("scenario"));
-    const auto settings = participant::run_settings(args, loaded.scenario);
+    const auto settings = participant::run_settings(args, loaded);
     if (!settings.record)
       throw runtime::UsageError(
           "nothing to record: give --record FILE or a `record` block in the scenario");

@@ -5,7 +5,7 @@
 // Paced in real time (no clock; for viewers, a controller running in real-time mode):
 //   maglev-replay RECORDING [--rate R (0: unpaced)] [--topics a,b] [--exclude c,d] [--from-step N]
 //                 [--to-step N] [--from-time S] [--to-time S] [--loop] [--wait-readers S]
-//                 [--domain N] [--run-id N] [--qos FILE]
+//                 [--domain N] [--run-id N] [--session S] [--qos FILE] [--transport ...]
 //
 // A recording whose types differ from this build's is refused, naming the type.
 #include <spdlog/spdlog.h>
@@ -18,6 +18,7 @@
 
 #include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/participant_main.hpp"
+#include "maglev/participant/run_settings.hpp"
 #include "maglev/recording/recording.hpp"
 #include "maglev/runtime/cli.hpp"
 #include "maglev/runtime/dds_context.hpp"
@@ -61,12 +62,10 @@ int paced_replay(const runtime::CommandLine& args) {
   for (const auto& name : only) recording.topic(name);  // must exist
   for (const auto& name : exclude) recording.topic(name);
 
-  const auto domain = static_cast<std::uint32_t>(
-      args.integer("domain").value_or(std::stoll(recording.run_value("domain_id"))));
-  const auto run_id =
-      static_cast<std::uint32_t>(args.integer("run-id").value_or(recording.run_id()));
-  runtime::DdsContext dds("replay", domain, run_id,
-                          args.value("qos").value_or(runtime::default_qos_file().string()));
+  deployment::DdsSettings recorded;
+  recorded.domain_id = static_cast<std::uint32_t>(std::stoul(recording.run_value("domain_id")));
+  recorded.run_id = recording.run_id();
+  runtime::DdsContext dds("replay", participant::dds_settings(args, recorded));
   std::map<std::uint16_t, eprosima::fastdds::dds::DataWriter*> writers;
   for (const auto& topic : recording.topics()) {
     const bool chosen =
@@ -149,11 +148,11 @@ int main(int argc, char** argv) {
         std::string_view(argv[i]).rfind("--scenario=", 0) == 0)
       return participant::participant_main(argc, argv, "maglev-replay", {"replay"});
   return participant::guarded_main("maglev-replay", [&]() -> int {
-    const runtime::CommandLine args(
-        argc, argv,
-        {"rate", "topics", "exclude", "from-step", "to-step", "from-time", "to-time",
-         "wait-readers", "domain", "run-id", "qos", "log-level"},
-        {"loop"});
+    const auto args =
+        participant::run_command_line(argc, argv,
+                                      {"rate", "topics", "exclude", "from-step", "to-step",
+                                       "from-time", "to-time", "wait-readers"},
+                                      {"loop"});
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
     return paced_replay(args);

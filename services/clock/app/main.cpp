@@ -20,20 +20,18 @@
 int main(int argc, char** argv) {
   using namespace maglev;
   return participant::guarded_main("maglev-clock", [&]() -> int {
-    auto options = participant::run_setting_options();
-    options.insert(
-        {"scenario", "ready-timeout", "stall-timeout", "result-json", "progress-interval"});
-    const runtime::CommandLine args(argc, argv, options, {"machine-progress"});
+    const auto args = participant::run_command_line(
+        argc, argv,
+        {"scenario", "ready-timeout", "stall-timeout", "result-json", "progress-interval"},
+        {"machine-progress"});
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
     const auto loaded = scenario::load_scenario(args.required("scenario"));
-    const auto settings = participant::run_settings(args, loaded.scenario);
+    const auto settings = participant::run_settings(args, loaded);
     const auto lockstep = scenario::effective_lockstep(loaded.scenario);
 
     clock::ClockOptions clock;
-    clock.domain_id = settings.domain_id;
-    clock.run_id = settings.run_id;
-    clock.qos_file = settings.qos_file;
+    clock.dds = settings.dds;
     for (const auto& p : participant::effective_plan(loaded, settings).participants) {
       clock.participants.push_back(p.name);
       if (p.kind == "rig_bridge") clock.rig_drives_steps = true;

@@ -38,25 +38,26 @@ struct ParticipantRecord {
   std::string detail;
   std::string summary_json;
   std::string live_json;
-  InstanceHandle_t writer;
+  DataReader* reader = nullptr;  // its status topic's reader
 };
 
 class Clock final : public DataReaderListener {
  public:
   explicit Clock(const ClockOptions& options) : options_(options) {
     for (const auto& name : options_.participants) table_[name];
-    dds_ = std::make_unique<runtime::DdsContext>("clock", options_.domain_id, options_.run_id,
-                                                 options_.qos_file);
+    dds_ = std::make_unique<runtime::DdsContext>("clock", options_.dds);
     grant_writer_ = dds_->create_writer(
         dds_->topic(runtime::kGrantTopic,
                     TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
         runtime::kControlWriterProfile);
-    status_reader_ = dds_->create_reader(
-        dds_->topic(
-            runtime::kStatusTopic,
-            TypeSupport(std::make_unique<control::ParticipantStatusPubSubType>().release())),
-        runtime::kControlReaderProfile, this,
-        StatusMask::data_available() << StatusMask::liveliness_changed());
+    const TypeSupport status_type(
+        std::make_unique<control::ParticipantStatusPubSubType>().release());
+    for (auto& [name, record] : table_) {
+      record.reader = dds_->create_reader(
+          dds_->topic(runtime::status_topic(name), status_type), runtime::kControlReaderProfile,
+          this, StatusMask::data_available() << StatusMask::liveliness_changed());
+      participant_of_reader_[record.reader] = name;
+    }
   }
   ~Clock() override { dds_.reset(); }
 
@@ -66,23 +67,22 @@ class Clock final : public DataReaderListener {
     control::ParticipantStatus status;
     SampleInfo info;
     const std::lock_guard lock(mutex_);
+    const std::string& topic_owner = participant_of_reader_.at(reader);
     while (reader->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || status.run_id() != options_.run_id) continue;
-      const auto found = table_.find(status.name());
-      if (found == table_.end()) {
+      if (!info.valid_data || status.run_id() != options_.dds.run_id) continue;
+      if (status.name() != topic_owner) {
         if (strangers_.insert(status.name()).second)
-          spdlog::warn("status from '{}', which the scenario does not name: ignored",
-                       status.name());
+          spdlog::warn("status naming '{}' on {}'s status topic: ignored", status.name(),
+                       topic_owner);
         continue;
       }
-      ParticipantRecord& record = found->second;
+      ParticipantRecord& record = table_.at(topic_owner);
       record.seen = true;
       record.state = status.state();
       record.completed = std::max(record.completed, status.completed_step());
       record.digest = status.digest();
       record.samples = status.samples_published();
       record.detail = status.detail();
-      record.writer = info.publication_handle;
       if (!status.summary_json().empty()) {
         // RUNNING carries live figures (the rig's pacing); DONE the final partial summary.
         (status.state() == control::RUNNING ? record.live_json : record.summary_json) =
@@ -93,13 +93,11 @@ class Clock final : public DataReaderListener {
     changed_.notify_all();
   }
 
-  void on_liveliness_changed(DataReader*, const LivelinessChangedStatus& status) override {
+  void on_liveliness_changed(DataReader* reader, const LivelinessChangedStatus& status) override {
     if (status.not_alive_count_change <= 0) return;
     const std::lock_guard lock(mutex_);
-    for (auto& [name, record] : table_)
-      if (record.seen && record.writer == status.last_publication_handle &&
-          record.state != control::DONE)
-        record.lost = true;
+    ParticipantRecord& record = table_.at(participant_of_reader_.at(reader));
+    if (record.seen && record.state != control::DONE) record.lost = true;
     changed_.notify_all();
   }
 
@@ -115,7 +113,7 @@ class Clock final : public DataReaderListener {
     control::StepGrant grant;
     grant.real_time(options_.real_time);
     grant.start_wall_ns(start_wall_ns_);
-    grant.run_id(options_.run_id);
+    grant.run_id(options_.dds.run_id);
     grant.through_step(through);
     grant.final_step(options_.final_step);
     grant.complete(complete);
@@ -232,13 +230,13 @@ class Clock final : public DataReaderListener {
   std::vector<double> pacing_lateness_us_;
   std::uint64_t pacing_overruns_ = 0;
   std::set<std::string> strangers_;
+  std::map<const DataReader*, std::string> participant_of_reader_;
   std::mutex mutex_;
   std::condition_variable changed_;
   bool running_ = false;
   std::int64_t granted_ = -1;
   std::unique_ptr<runtime::DdsContext> dds_;
   DataWriter* grant_writer_ = nullptr;
-  DataReader* status_reader_ = nullptr;
 };
 
 int Clock::run(nlohmann::json& result) {
@@ -246,7 +244,7 @@ int Clock::run(nlohmann::json& result) {
     return std::chrono::duration<double>(SteadyClock::now() - t).count();
   };
   result = {{"scenario", options_.scenario_name},
-            {"run_id", options_.run_id},
+            {"run_id", options_.dds.run_id},
             {"steps", options_.final_step + 1},
             {"sim_time_s", static_cast<double>(options_.final_step + 1) *
                                static_cast<double>(options_.base_step_ns) * 1e-9}};

@@ -13,8 +13,8 @@ recording::RecordingInfo recording_info(const scenario::LoadedScenario& loaded,
   info.scenario_file = loaded.file_label;
   info.scenario_text = loaded.text;
   info.seed = loaded.scenario.seed();
-  info.run_id = settings.run_id;
-  info.domain_id = settings.domain_id;
+  info.run_id = settings.dds.run_id;
+  info.domain_id = settings.dds.domain_id;
   info.base_step_ns = plan.base_step_ns;
   info.total_steps = plan.total_steps;
   info.mode = mode;

@@ -17,13 +17,13 @@ int participant_main(int argc, char** argv, std::string_view program,
                      std::initializer_list<std::string_view> accepted_kinds) {
   using runtime::ExitCode;
   return guarded_main(program, [&]() -> int {
-    auto options = run_setting_options();
-    options.insert({"scenario", "participant"});
-    const runtime::CommandLine args(argc, argv, options, {"help"});
+    const auto args = run_command_line(argc, argv, {"scenario", "participant"}, {"help"});
     if (args.flag("help")) {
       spdlog::info(
           "usage: {} --scenario FILE --participant NAME [--domain N] [--run-id N] "
-          "[--qos FILE] [--log-level LEVEL]",
+          "[--session S] [--qos FILE] [--transport local|lan|discovery-server|peers] "
+          "[--interface NAME]... [--discovery-server [ID@]ADDR[:PORT]]... [--peer ADDR]... "
+          "[--udp-only] [--security DIR] [--log-level LEVEL]",
           program);
       return ExitCode::kExitOk;
     }
@@ -31,7 +31,7 @@ int participant_main(int argc, char** argv, std::string_view program,
     runtime::install_stop_signals();
     const auto loaded = scenario::load_scenario(args.required("scenario"));
     const std::string name = args.required("participant");
-    const RunSettings settings = run_settings(args, loaded.scenario);
+    const RunSettings settings = run_settings(args, loaded);
     const auto plan = effective_plan(loaded, settings);
     const auto& me = plan.participant(name);
     if (std::find(accepted_kinds.begin(), accepted_kinds.end(), me.kind) == accepted_kinds.end())
@@ -42,9 +42,7 @@ int participant_main(int argc, char** argv, std::string_view program,
 
     runtime::HostOptions host;
     host.name = name;
-    host.domain_id = settings.domain_id;
-    host.run_id = settings.run_id;
-    host.qos_file = settings.qos_file;
+    host.dds = settings.dds;
     host.engine.base_step_ns = plan.base_step_ns;
     host.engine.period_steps = me.period_steps;
     host.engine.final_step = plan.total_steps - 1;
@@ -65,7 +63,7 @@ int participant_main(int argc, char** argv, std::string_view program,
 
     auto component = scenario::make_component(loaded, name);
     spdlog::debug("{} ({}) on domain {}, run {}, period {} steps", name, me.kind,
-                  settings.domain_id, settings.run_id, me.period_steps);
+                  settings.dds.domain_id, settings.dds.run_id, me.period_steps);
     runtime::ParticipantHost participant(*component, host);
     return participant.run();
   });

@@ -183,7 +183,7 @@ int probe(const runtime::CommandLine& args) {
 int bridge(const runtime::CommandLine& args) {
   const auto loaded = scenario::load_scenario(args.required("scenario"));
   const std::string name = args.required("participant");
-  const auto settings = participant::run_settings(args, loaded.scenario);
+  const auto settings = participant::run_settings(args, loaded);
   const auto plan = participant::effective_plan(loaded, settings);
   const auto& me = plan.participant(name);
   if (me.kind != "rig_bridge")
@@ -242,10 +242,11 @@ int bridge(const runtime::CommandLine& args) {
 
 int main(int argc, char** argv) {
   return participant::guarded_main("maglev-rig-bridge", [&]() -> int {
-    auto options = participant::run_setting_options();
-    options.insert({"scenario", "participant", "device", "baud", "sensors", "command-timeout-ms",
-                    "duty-limit", "seconds"});
-    const runtime::CommandLine args(argc, argv, options, {"probe", "latch-safe-state", "help"});
+    const auto args =
+        participant::run_command_line(argc, argv,
+                                      {"scenario", "participant", "device", "baud", "sensors",
+                                       "command-timeout-ms", "duty-limit", "seconds"},
+                                      {"probe", "latch-safe-state", "help"});
     if (args.flag("help")) {
       std::fputs(
           "usage: maglev-rig-bridge --scenario FILE --participant NAME [--device PATH] ...\n"

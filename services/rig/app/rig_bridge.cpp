@@ -67,8 +67,7 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
     send_locked(rig::CommandGate::zeros());
   }
   const auto& settings = setup_.settings;
-  dds_ = std::make_unique<runtime::DdsContext>(setup_.name, settings.domain_id, settings.run_id,
-                                               settings.qos_file);
+  dds_ = std::make_unique<runtime::DdsContext>(setup_.name, settings.dds);
   const auto add_output = [&](const char* topic, std::size_t signal_index) {
     OutputChannel channel;
     channel.codec = &runtime::codec_for(signal_index);
@@ -88,7 +87,7 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
                           StatusMask::data_available()));
   if (settings.record && settings.record->batched) {
     batch_.participant(setup_.name);
-    batch_.run_id(settings.run_id);
+    batch_.run_id(settings.dds.run_id);
     batch_writer_ = dds_->create_writer(
         dds_->topic(topics::kRecordBatch,
                     TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
@@ -96,7 +95,7 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
   }
   runtime::SessionOptions session;
   session.name = setup_.name;
-  session.run_id = settings.run_id;
+  session.run_id = settings.dds.run_id;
   session.window_steps = setup_.lockstep.window_steps;
   session.ready_timeout_s = setup_.lockstep.ready_timeout_s;
   session.stall_timeout_s = setup_.lockstep.stall_timeout_s;
@@ -354,7 +353,7 @@ RigBridge::Staged RigBridge::stage(std::size_t output, std::size_t slot, std::in
   OutputChannel& channel = outputs_[output];
   while (channel.samples.size() <= slot) channel.samples.push_back(channel.codec->make_sample());
   void* sample = channel.samples[slot].get();
-  const runtime::Stamp stamp{setup_.settings.run_id, static_cast<std::uint64_t>(step), time_ns};
+  const runtime::Stamp stamp{setup_.settings.dds.run_id, static_cast<std::uint64_t>(step), time_ns};
   channel.codec->encode(stamp, value, sample);
   channel.codec->serialize(sample, channel.bytes);
   digest_.add(channel.bytes);  // in step order, whatever order the samples are written in
@@ -389,7 +388,7 @@ void RigBridge::write(const Staged& staged) {
 void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command) {
   const std::int64_t now = steady_ns();
   const std::lock_guard lock(io_mutex_);
-  if (stamp.run_id != setup_.settings.run_id) {
+  if (stamp.run_id != setup_.settings.dds.run_id) {
     if (!run_id_warned_)
       spdlog::warn("{}: command with run id {} ignored", setup_.name, stamp.run_id);
     run_id_warned_ = true;

@@ -1,8 +1,14 @@
 #include "maglev/runtime/dds_context.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -11,11 +17,79 @@ namespace maglev::runtime {
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-std::string run_partition(std::uint32_t run_id) {
-  return "maglev-run-" + std::to_string(run_id);
+std::string status_topic(std::string_view participant) {
+  return "maglev/control/status/" + std::string(participant);
 }
 
 namespace {
+namespace rtps = eprosima::fastrtps::rtps;
+using namespace maglev::deployment;
+
+// Fast DDS probes participant ids 0..N-1 at each unicast peer (its default N is 4): enough for
+// the processes of a run on one host, with room for a second launch.
+constexpr std::uint32_t kPeerParticipantIds = 32;
+
+rtps::Locator_t udp_locator(const std::string& address, std::uint16_t port) {
+  rtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  rtps::IPLocator::setIPv4(locator, address);
+  locator.port = port;  // 0: the domain's well-known port for each participant id
+  return locator;
+}
+
+// The run's transports and discovery (DdsSettings) on top of the XML profile's timing.
+void apply_transport(DomainParticipantQos& qos, const DdsSettings& settings, DiscoveryRole role) {
+  auto& transport = qos.transport();
+  transport.use_builtin_transports = false;
+  transport.user_transports.clear();
+  const bool local = settings.transport == TransportProfile::kLocal;
+  if (local || settings.shared_memory)
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  const std::vector<std::string> addresses =
+      local ? std::vector<std::string>{"127.0.0.1"} : resolve_interfaces(settings.interfaces);
+  udp->interfaceWhiteList = addresses;  // empty: every interface
+  if (settings.transport == TransportProfile::kPeers)
+    udp->maxInitialPeersRange = kPeerParticipantIds;
+  transport.user_transports.push_back(udp);
+
+  auto& builtin = qos.wire_protocol().builtin;
+  switch (settings.transport) {
+    case TransportProfile::kLocal:
+    case TransportProfile::kLan:
+      break;  // simple discovery: multicast on the allowed interfaces (and shared memory)
+    case TransportProfile::kPeers:
+      // Unicast only: our own metatraffic locators, no multicast, the peers probed directly.
+      for (const auto& address : addresses)
+        builtin.metatrafficUnicastLocatorList.push_back(udp_locator(address, 0));
+      if (addresses.empty())
+        for (const auto& i : host_interfaces())
+          builtin.metatrafficUnicastLocatorList.push_back(udp_locator(i.address, 0));
+      for (const auto& peer : settings.peers)
+        builtin.initialPeersList.push_back(udp_locator(peer.address, peer.port));
+      break;
+    case TransportProfile::kDiscoveryServer: {
+      auto& discovery = builtin.discovery_config;
+      discovery.discoveryProtocol = role == DiscoveryRole::kSuperClient
+                                        ? rtps::DiscoveryProtocol_t::SUPER_CLIENT
+                                        : rtps::DiscoveryProtocol_t::CLIENT;
+      // Clients ping their servers every 50 ms until matched (450 ms by default): start-up
+      // in ≈ 0.25 s instead of ≈ 0.9 s (../shared/reference/fastdds_notes.md).
+      discovery.discoveryServer_client_syncperiod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+      for (const auto& server : settings.discovery_servers) {
+        eprosima::fastdds::rtps::RemoteServerAttributes remote;
+        eprosima::fastdds::rtps::get_server_client_default_guidPrefix(static_cast<int>(server.id),
+                                                                      remote.guidPrefix);
+        remote.metatrafficUnicastLocatorList.push_back(
+            udp_locator(server.endpoint.address, server.endpoint.port));
+        discovery.m_DiscoveryServers.push_back(remote);
+      }
+      break;
+    }
+  }
+}
+
 void load_profiles_once(const std::filesystem::path& qos_file) {
   static std::once_flag loaded;
   static bool ok = false;
@@ -27,8 +101,9 @@ void load_profiles_once(const std::filesystem::path& qos_file) {
 }
 }  // namespace
 
-DdsContext::DdsContext(const std::string& participant_name, std::uint32_t domain_id,
-                       std::uint32_t run_id, const std::filesystem::path& qos_file) {
+DdsContext::DdsContext(const std::string& participant_name, const DdsSettings& settings,
+                       DiscoveryRole role) {
+  const auto& qos_file = settings.qos_file;
   load_profiles_once(qos_file);
   auto* factory = DomainParticipantFactory::get_instance();
   DomainParticipantQos participant_qos;
@@ -37,16 +112,20 @@ DdsContext::DdsContext(const std::string& participant_name, std::uint32_t domain
     throw std::runtime_error("QoS file " + qos_file.string() +
                              " has no participant profile 'maglev_participant'");
   participant_qos.name(participant_name);
-  participant_ = factory->create_participant(static_cast<DomainId_t>(domain_id), participant_qos);
+  apply_transport(participant_qos, settings, role);
+  participant_ =
+      factory->create_participant(static_cast<DomainId_t>(settings.domain_id), participant_qos);
   if (participant_ == nullptr)
     throw std::runtime_error("cannot create a DDS participant on domain " +
-                             std::to_string(domain_id));
+                             std::to_string(settings.domain_id) + " (transport " +
+                             std::string(profile_name(settings.transport)) + ")");
 
   PublisherQos publisher_qos = participant_->get_default_publisher_qos();
-  publisher_qos.partition().push_back(run_partition(run_id).c_str());
+  const std::string partition = run_partition(settings);
+  publisher_qos.partition().push_back(partition.c_str());
   publisher_ = participant_->create_publisher(publisher_qos);
   SubscriberQos subscriber_qos = participant_->get_default_subscriber_qos();
-  subscriber_qos.partition().push_back(run_partition(run_id).c_str());
+  subscriber_qos.partition().push_back(partition.c_str());
   subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr)
     throw std::runtime_error("cannot create the DDS publisher/subscriber");

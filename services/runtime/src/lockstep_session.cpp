@@ -29,6 +29,11 @@ class LockstepSession::GrantListener final : public DataReaderListener {
         session_.on_grant(grant.through_step(), grant.complete(), grant.abort(), grant.reason(),
                           grant.run_id(), grant.start_wall_ns());
   }
+  // The clock's grant writer asserts its liveliness: losing it (the clock died, froze, or its
+  // host went off the network) ends this participant's run instead of waiting for a stall.
+  void on_liveliness_changed(DataReader*, const LivelinessChangedStatus& status) override {
+    if (status.not_alive_count_change > 0 && status.alive_count == 0) session_.on_clock_lost();
+  }
 
  private:
   LockstepSession& session_;
@@ -42,13 +47,20 @@ LockstepSession::LockstepSession(DdsContext& dds, SessionOptions options, Lockst
       grant_listener_(std::make_unique<GrantListener>(*this)) {
   next_report_at_ = report_interval_ - 1;
   status_writer_ = dds.create_writer(
-      dds.topic(kStatusTopic,
+      dds.topic(status_topic(options_.name),
                 TypeSupport(std::make_unique<control::ParticipantStatusPubSubType>().release())),
       kControlWriterProfile);
   grant_reader_ = dds.create_reader(
       dds.topic(kGrantTopic,
                 TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
-      kControlReaderProfile, grant_listener_.get(), StatusMask::data_available());
+      kControlReaderProfile, grant_listener_.get(),
+      StatusMask::data_available() << StatusMask::liveliness_changed());
+}
+
+void LockstepSession::on_clock_lost() {
+  const std::lock_guard lock(mutex_);
+  if (run_complete_ || ended_locked()) return;
+  fail_locked("lost the clock (no DDS liveliness from it for 2 s)");
 }
 
 // The DdsContext that owns the session's entities must be destroyed first (see the header).

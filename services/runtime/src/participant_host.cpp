@@ -127,10 +127,10 @@ class ParticipantHost::Impl final : public LockstepTask {
 
   void on_input(std::size_t index, const Stamp& stamp, Signal value) {
     session_->update([&] {
-      if (stamp.run_id != options_.run_id)
+      if (stamp.run_id != options_.dds.run_id)
         throw ProtocolError("input '" + component_.inputs()[index].topic + "' carries run id " +
                             std::to_string(stamp.run_id) + ", expected " +
-                            std::to_string(options_.run_id));
+                            std::to_string(options_.dds.run_id));
       engine_.push_input(index, stamp.step, std::move(value));
       engine_.run();
     });
@@ -159,8 +159,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
       engine_(
           component, options_.engine,
           [this](std::size_t i, const StepContext& ctx, const Signal& v) { publish(i, ctx, v); }) {
-  dds_ = std::make_unique<DdsContext>(options_.name, options_.domain_id, options_.run_id,
-                                      options_.qos_file);
+  dds_ = std::make_unique<DdsContext>(options_.name, options_.dds);
   for (const auto& port : component_.outputs()) {
     const SignalCodec& codec = codec_for(port.signal_index);
     OutputChannel channel{&codec, nullptr, codec.make_sample(), {}};
@@ -181,7 +180,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
   }
   if (options_.record_batches && !component_.outputs().empty()) {
     batch_.participant(options_.name);
-    batch_.run_id(options_.run_id);
+    batch_.run_id(options_.dds.run_id);
     batch_writer_ = dds_->create_writer(
         dds_->topic(topics::kRecordBatch,
                     TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
@@ -189,7 +188,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
   }
   session_ = std::make_unique<LockstepSession>(
       *dds_,
-      SessionOptions{options_.name, options_.run_id, options_.window_steps,
+      SessionOptions{options_.name, options_.dds.run_id, options_.window_steps,
                      options_.ready_timeout_s, options_.stall_timeout_s, options_.real_time,
                      options_.engine.base_step_ns},
       *this);
@@ -198,7 +197,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
 void ParticipantHost::Impl::publish(std::size_t output_index, const StepContext& ctx,
                                     const Signal& value) {
   OutputChannel& channel = outputs_[output_index];
-  const Stamp stamp{options_.run_id, ctx.step, ctx.time_ns};
+  const Stamp stamp{options_.dds.run_id, ctx.step, ctx.time_ns};
   channel.codec->encode(stamp, value, channel.sample.get());
   channel.codec->serialize(channel.sample.get(), channel.bytes);
   digest_.add(channel.bytes);

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "internal.hpp"
+#include "maglev/deployment/dds_settings.hpp"
 #include "maglev/rig/rig_bridge_config.hpp"
 
 namespace maglev::scenario::detail {
@@ -91,6 +92,49 @@ class Checker {
   }
   DiagnosticSink& sink_;
 };
+
+// ---------------------------------------------------------------- deployment
+
+// What can be checked without the host: addresses parse, the profile has what it needs.
+// Interfaces are checked on each host when its processes start (runtime::check_dds_settings).
+void check_deployment(Checker& check, const Deployment& deployment) {
+  const auto endpoint = [&](const std::string& key, const std::string& text, bool with_port) {
+    try {
+      const auto parsed = deployment::parse_udp_endpoint(text, 0);
+      if (!with_port && parsed.port != 0)
+        check.error(key, "expected an IPv4 address without a port, got '" + text + "'");
+    } catch (const std::invalid_argument& error) {
+      check.error(key, error.what());
+    }
+  };
+  const bool local = deployment.transport() == Deployment::LOCAL;
+  if (local && deployment.interface_size() > 0)
+    check.error("deployment.interface",
+                "transport LOCAL uses loopback and shared memory only: expected no interface "
+                "(or transport LAN, DISCOVERY_SERVER or PEERS)");
+  for (int i = 0; i < deployment.interface_size(); ++i)
+    if (deployment.interface(i).empty())
+      check.error("deployment.interface[" + std::to_string(i) + "]",
+                  "expected an interface name or an IPv4 address");
+  if (deployment.transport() == Deployment::DISCOVERY_SERVER &&
+      deployment.discovery_server_size() == 0)
+    check.error("deployment.transport",
+                "DISCOVERY_SERVER needs at least one discovery_server { address: ... }");
+  if (deployment.transport() == Deployment::PEERS && deployment.peer_size() == 0)
+    check.error("deployment.transport", "PEERS needs at least one peer address");
+  for (int i = 0; i < deployment.discovery_server_size(); ++i) {
+    const auto& server = deployment.discovery_server(i);
+    const std::string key = "deployment.discovery_server[" + std::to_string(i) + "]";
+    if (check.required(server.has_address(), key, "address"))
+      endpoint(key + ".address", server.address(), false);
+    check.int_in_range(key, "port", server.port(), 1, 65535);
+    check.int_in_range(key, "id", server.id(), 0, 255);
+  }
+  for (int i = 0; i < deployment.peer_size(); ++i)
+    endpoint("deployment.peer[" + std::to_string(i) + "]", deployment.peer(i), true);
+  if (deployment.has_security_dir() && deployment.security_dir().empty())
+    check.error("deployment.security_dir", "expected a directory (maglev-security init DIR)");
+}
 
 // ---------------------------------------------------------------- bogie plant
 
@@ -598,6 +642,8 @@ void validate(const Scenario& scenario, DiagnosticSink& sink) {
     if (check.positive("record", "flush_interval_s", record.flush_interval_s()))
       check.time("record", "flush_interval_s", record.flush_interval_s());
   }
+
+  if (scenario.has_deployment()) check_deployment(check, scenario.deployment());
 
   check_participants(check, scenario, total_steps, sink);
 }

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "maglev/deployment/dds_settings.hpp"
+
 namespace maglev::clock {
 
 struct ClockOptions {
-  std::uint32_t domain_id = 0;
-  std::uint32_t run_id = 1;
-  std::filesystem::path qos_file;
+  deployment::DdsSettings dds;
   std::vector<std::string> participants;  // every name the scenario lists
   std::int64_t base_step_ns = 0;
   std::int64_t final_step = 0;

@@ -1,13 +1,16 @@
 #pragma once
 // Settings every process of a run agrees on, from the scenario with command-line overrides:
-// --domain, --run-id, --qos, --log-level.
+// where its DDS traffic goes (--domain, --run-id, --session, --qos, --transport, --interface,
+// --discovery-server, --peer, --udp-only, --security), --log-level and --record.
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
+#include "maglev/deployment/dds_settings.hpp"
 #include "maglev/runtime/cli.hpp"
 #include "maglev/scenario/scenario.hpp"
 
@@ -22,19 +25,29 @@ struct RecordSettings {
 };
 
 struct RunSettings {
-  std::uint32_t domain_id = 0;
-  std::uint32_t run_id = 1;
-  std::filesystem::path qos_file;
+  deployment::DdsSettings dds;
   std::string log_level;
   // Set when the run is recorded: by --record FILE, or the scenario's `record` block.
   std::optional<RecordSettings> record;
+  // Where the discovery server(s) of the scenario are to be started by maglev-run.
+  std::vector<deployment::DiscoveryServerSettings> servers_to_start;
 };
 
-// Option names of RunSettings (for CommandLine).
-const std::set<std::string>& run_setting_options();
+// A program's command line with the RunSettings options added to its own.
+runtime::CommandLine run_command_line(int argc, char** argv, std::set<std::string> options,
+                                      std::set<std::string> flags = {},
+                                      std::set<std::string> repeatable = {});
 
-RunSettings run_settings(const runtime::CommandLine& args,
-                         const maglev::scenario::Scenario& scenario);
+// `defaults` with the command line's DDS options applied, checked on this host (interfaces
+// exist, addresses parse). Throws runtime::UsageError naming the option.
+deployment::DdsSettings dds_settings(const runtime::CommandLine& args,
+                                     deployment::DdsSettings defaults);
+
+// Throws runtime::UsageError for a bad option value (naming the option).
+RunSettings run_settings(const runtime::CommandLine& args, const scenario::LoadedScenario& loaded);
+
+// The options that give another process of the same launch these DDS settings.
+std::vector<std::string> dds_arguments(const deployment::DdsSettings& settings);
 
 // The scenario's plan as this run executes it: with the recorder when the run is recorded.
 scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,

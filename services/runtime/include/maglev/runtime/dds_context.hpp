@@ -1,7 +1,8 @@
 #pragma once
-// Owns one process's DDS entities: the participant (from the shipped XML profile), one
-// publisher and one subscriber in the run's partition, and every topic. Deletes them all, in
-// reverse order, when it goes. Listeners passed in must outlive the context.
+// Owns one process's DDS entities: the participant (from the shipped XML profile, with the
+// transports and discovery of the run's DdsSettings), one publisher and one subscriber in the
+// run's partition, and every topic. Deletes them all, in reverse order, when it goes.
+// Listeners passed in must outlive the context.
 
 #include <cstdint>
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -17,23 +18,28 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
+
+#include "maglev/deployment/dds_settings.hpp"
 
 namespace maglev::runtime {
 
-inline constexpr const char* kStatusTopic = "maglev/control/status";
+using deployment::DdsSettings;
+using deployment::DiscoveryRole;
+
 inline constexpr const char* kGrantTopic = "maglev/control/grant";
+// Each participant reports on a topic of its own: with DDS-Security, permissions let only
+// participant NAME publish maglev/control/status/NAME, so a status names who sent it.
+std::string status_topic(std::string_view participant);
 inline constexpr const char* kDataWriterProfile = "maglev_data_writer";
 inline constexpr const char* kDataReaderProfile = "maglev_data_reader";
 inline constexpr const char* kControlWriterProfile = "maglev_control_writer";
 inline constexpr const char* kControlReaderProfile = "maglev_control_reader";
 
-// The partition every entity of run `run_id` lives in: two runs never see each other.
-std::string run_partition(std::uint32_t run_id);
-
 class DdsContext {
  public:
-  DdsContext(const std::string& participant_name, std::uint32_t domain_id, std::uint32_t run_id,
-             const std::filesystem::path& qos_file);
+  DdsContext(const std::string& participant_name, const DdsSettings& settings,
+             DiscoveryRole role = DiscoveryRole::kClient);
   ~DdsContext();
   DdsContext(const DdsContext&) = delete;
   DdsContext& operator=(const DdsContext&) = delete;

@@ -85,6 +85,7 @@ class LockstepSession {
   bool ended_locked() const { return !failure_.empty() || aborted_; }
   void on_grant(std::int64_t through, bool complete, bool abort, const std::string& reason,
                 std::uint32_t run_id, std::int64_t start_wall_ns);
+  void on_clock_lost();
   void after_change_locked();
   void report_locked(int state, const std::string& detail);
   void fail_locked(const std::string& message);

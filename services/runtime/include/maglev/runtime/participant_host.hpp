@@ -12,6 +12,7 @@
 
 #include "maglev/core/component.hpp"
 #include "maglev/core/step_engine.hpp"
+#include "maglev/deployment/dds_settings.hpp"
 
 namespace eprosima::fastdds::dds {
 class DataWriter;
@@ -22,9 +23,7 @@ namespace maglev::runtime {
 
 struct HostOptions {
   std::string name;
-  std::uint32_t domain_id = 0;
-  std::uint32_t run_id = 1;
-  std::filesystem::path qos_file;
+  deployment::DdsSettings dds;
   StepEngineConfig engine;
   std::vector<std::size_t> expected_readers;  // per output port: consumers named by the scenario
   std::uint32_t window_steps = 64;  // the clock's window; progress is reported twice per window

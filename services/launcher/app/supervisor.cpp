@@ -1,0 +1,258 @@
+#include "supervisor.hpp"
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+
+#include "maglev/launcher/child_process.hpp"
+#include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/process.hpp"
+
+namespace maglev::launcher {
+
+namespace {
+
+using runtime::ExitCode;
+using SteadyClock = std::chrono::steady_clock;
+constexpr auto kStopGrace = std::chrono::seconds(5);
+
+std::optional<nlohmann::json> read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+bool abnormal(const ChildProcess& child) {
+  return child.term_signal() != 0 || child.exit_code() != 0;
+}
+
+class Supervisor {
+ public:
+  Supervisor(const SuperviseOptions& options, ProgressLine& progress)
+      : options_(options), progress_(progress) {}
+
+  Outcome run() {
+    for (const auto& command : options_.services) start(command, services_);
+    for (const auto& command : options_.processes) start(command, processes_);
+    while (!streams_.empty() || any_running(processes_) || any_running(services_)) {
+      pump_output();
+      reap();
+      if (!any_running(processes_)) stop_services();
+      if (runtime::stop_requested() && !interrupted_) interrupt();
+      enforce_deadline();
+      if (options_.on_tick) options_.on_tick(progress_);
+    }
+    progress_.finish();
+    return outcome();
+  }
+
+ private:
+  using Children = std::vector<std::unique_ptr<ChildProcess>>;
+
+  static bool any_running(const Children& children) {
+    return std::any_of(children.begin(), children.end(),
+                       [](const auto& c) { return c->running(); });
+  }
+
+  void start(const Command& command, Children& into) {
+    into.push_back(std::make_unique<ChildProcess>(command.name, command.argv));
+    auto* child = into.back().get();
+    streams_[child->stdout_fd()] = {child, std::make_unique<LineBuffer>()};
+    streams_[child->stderr_fd()] = {child, std::make_unique<LineBuffer>()};
+  }
+
+  void handle_line(const ChildProcess& child, const std::string& line) {
+    if (child.name() == kClockName && line.rfind("@progress ", 0) == 0) {
+      try {
+        progress_.update(nlohmann::json::parse(line.substr(10)));
+      } catch (const std::exception&) {
+      }
+      return;
+    }
+    progress_.print_line("[" + child.name() + "] " + line);
+  }
+
+  void pump_output() {
+    std::vector<pollfd> fds;
+    for (const auto& [fd, stream] : streams_) fds.push_back({fd, POLLIN, 0});
+    poll(fds.data(), fds.size(), 50);
+    for (const pollfd& p : fds) {
+      if ((p.revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
+      auto& [child, lines] = streams_[p.fd];
+      const ssize_t n = read(p.fd, buffer_, sizeof buffer_);
+      if (n > 0) {
+        for (const auto& line : lines->feed(buffer_, static_cast<std::size_t>(n)))
+          handle_line(*child, line);
+        continue;
+      }
+      if (const auto rest = lines->flush(); !rest.empty()) handle_line(*child, rest);
+      if (p.fd == child->stdout_fd())
+        child->close_stdout();
+      else
+        child->close_stderr();
+      streams_.erase(p.fd);
+    }
+  }
+
+  void reap() {
+    int status = 0;
+    for (pid_t pid; (pid = waitpid(-1, &status, WNOHANG)) > 0;) {
+      for (auto& service : services_)
+        if (service->pid() == pid) {
+          service->set_exited(status);
+          if (!services_stopping_)
+            progress_.print_line("maglev-run: " + service->name() + " ended (" +
+                                 service->describe_exit() + ")");
+        }
+      for (auto& child : processes_) {
+        if (child->pid() != pid) continue;
+        child->set_exited(status);
+        exit_order_.push_back(child.get());
+        if (abnormal(*child) && !stopping_ && !interrupted_) on_abnormal_exit(*child);
+      }
+    }
+  }
+
+  // A participant that reported its failure lets the clock abort the others; one that died
+  // silently (a signal, an odd exit) is named here, and the rest are stopped now.
+  void on_abnormal_exit(const ChildProcess& child) {
+    const bool reported =
+        child.exit_code() == ExitCode::kExitFailed || child.exit_code() == ExitCode::kExitAborted;
+    if (child.name() != kClockName && !reported) {
+      stopping_ = true;
+      for (auto& other : processes_)
+        if (other->running()) {
+          other->send_signal(SIGTERM);
+          stopped_by_launcher_.insert(other.get());
+        }
+    }
+    if (!stop_deadline_) stop_deadline_ = SteadyClock::now() + kStopGrace;
+  }
+
+  void interrupt() {
+    interrupted_ = true;
+    progress_.print_line("maglev-run: stopping every process (signal " +
+                         std::to_string(runtime::stop_signal()) + ")");
+    for (auto& child : processes_) {
+      child->send_signal(SIGINT);
+      stopped_by_launcher_.insert(child.get());
+    }
+    stop_deadline_ = SteadyClock::now() + kStopGrace;
+  }
+
+  // Discovery servers go last: the participants' teardown still talks to them. SIGINT is the
+  // signal fast-discovery-server 2.9.1 shuts down cleanly on.
+  void stop_services() {
+    if (services_stopping_ || !any_running(services_)) return;
+    services_stopping_ = true;
+    for (auto& service : services_) service->send_signal(SIGINT);
+    services_deadline_ = SteadyClock::now() + kStopGrace;
+  }
+
+  void enforce_deadline() {
+    const auto now = SteadyClock::now();
+    if (stop_deadline_ && now > *stop_deadline_) {
+      for (auto& child : processes_)
+        if (child->running()) {
+          progress_.print_line("maglev-run: " + child->name() + " did not stop; killing it");
+          child->send_signal(SIGKILL);
+          stopped_by_launcher_.insert(child.get());
+        }
+      stop_deadline_.reset();
+    }
+    if (services_deadline_ && now > *services_deadline_) {
+      for (auto& service : services_)
+        if (service->running()) {
+          progress_.print_line("maglev-run: " + service->name() + " did not stop; killing it");
+          service->send_signal(SIGKILL);
+        }
+      services_deadline_.reset();
+    }
+  }
+
+  // The culprit: the first participant that failed on its own (not aborted by the clock, not
+  // stopped by us), else the clock, else whoever exited abnormally first.
+  const ChildProcess* culprit() const {
+    for (const auto* c : exit_order_)
+      if (c->name() != kClockName && abnormal(*c) && c->exit_code() != ExitCode::kExitAborted &&
+          stopped_by_launcher_.count(c) == 0)
+        return c;
+    for (const auto* c : exit_order_)
+      if (c->name() == kClockName && abnormal(*c)) return c;
+    for (const auto* c : exit_order_)
+      if (abnormal(*c)) return c;
+    return nullptr;
+  }
+
+  Outcome outcome() const {
+    if (interrupted_) return {ExitCode::kExitInterrupted, "interrupted"};
+    const auto result = options_.clock_here ? read_json(options_.result_file) : std::nullopt;
+    const ChildProcess* failure = culprit();
+    const std::string remote_abort =
+        options_.remote_abort_reason ? options_.remote_abort_reason() : std::string();
+    if (failure == nullptr) {
+      if (!options_.clock_here)
+        return remote_abort.empty()
+                   ? Outcome{}
+                   : Outcome{ExitCode::kExitFailed, "the run was aborted: " + remote_abort};
+      if (!result || result->value("status", "") != "ok")
+        return {ExitCode::kExitFailed, "the clock ended without a result"};
+      return {};
+    }
+    // Name the process that failed first. The clock's account says why when it is about the
+    // same process (a participant that reported its error), or when the clock ended the run.
+    std::string clock_message;
+    std::string clock_names;
+    if (result && result->contains("message"))
+      clock_message = (*result)["message"].get<std::string>();
+    if (result && result->contains("failed_participant"))
+      clock_names = (*result)["failed_participant"].get<std::string>();
+    if (failure->name() == kClockName)
+      return {failure->exit_code() == ExitCode::kExitTimeout ? ExitCode::kExitTimeout
+                                                             : ExitCode::kExitFailed,
+              "the clock ended the run (" + failure->describe_exit() + ")" +
+                  (clock_message.empty() ? "" : ": " + clock_message)};
+    if (failure->exit_code() == ExitCode::kExitAborted && !remote_abort.empty())
+      return {ExitCode::kExitFailed, "the run was aborted: " + remote_abort};
+    return {
+        ExitCode::kExitFailed,
+        "process '" + failure->name() + "' failed (" + failure->describe_exit() + ")" +
+            (clock_names == failure->name() && !clock_message.empty() ? ": " + clock_message : "")};
+  }
+
+  const SuperviseOptions& options_;
+  ProgressLine& progress_;
+  Children processes_;
+  Children services_;
+  std::map<int, std::pair<ChildProcess*, std::unique_ptr<LineBuffer>>> streams_;
+  std::vector<const ChildProcess*> exit_order_;
+  std::set<const ChildProcess*> stopped_by_launcher_;
+  bool stopping_ = false;
+  bool interrupted_ = false;
+  bool services_stopping_ = false;
+  std::optional<SteadyClock::time_point> stop_deadline_;
+  std::optional<SteadyClock::time_point> services_deadline_;
+  char buffer_[65536];
+};
+
+}  // namespace
+
+Outcome supervise(const SuperviseOptions& options, ProgressLine& progress) {
+  return Supervisor(options, progress).run();
+}
+
+}  // namespace maglev::launcher
