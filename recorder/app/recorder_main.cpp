@@ -73,7 +73,8 @@ class RecorderTask final : public runtime::LockstepTask {
     session_ = std::make_unique<runtime::LockstepSession>(
         *dds_,
         runtime::SessionOptions{scenario::kRecorderName, settings.dds.run_id, lockstep.window_steps,
-                                lockstep.ready_timeout_s, lockstep.stall_timeout_s},
+                                lockstep.ready_timeout_s, lockstep.stall_timeout_s, false, 0,
+                                lockstep.liveliness_timeout_s},
         *this);
   }
   ~RecorderTask() override { dds_.reset(); }

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     clock.window_steps = lockstep.window_steps;
     clock.ready_timeout_s = args.number("ready-timeout").value_or(lockstep.ready_timeout_s);
     clock.stall_timeout_s = args.number("stall-timeout").value_or(lockstep.stall_timeout_s);
+    clock.liveliness_timeout_s = lockstep.liveliness_timeout_s;
     clock.progress_interval_s = args.number("progress-interval").value_or(1.0);
     clock.scenario_name = loaded.scenario.name();
     clock.real_time = lockstep.real_time;

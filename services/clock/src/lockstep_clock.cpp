@@ -39,6 +39,8 @@ struct ParticipantRecord {
   std::string summary_json;
   std::string live_json;
   DataReader* reader = nullptr;  // its status topic's reader
+  SteadyClock::time_point last_heard;
+  std::string lost_how;  // why it counts as lost
 };
 
 class Clock final : public DataReaderListener {
@@ -78,6 +80,7 @@ class Clock final : public DataReaderListener {
       }
       ParticipantRecord& record = table_.at(topic_owner);
       record.seen = true;
+      record.last_heard = SteadyClock::now();
       record.state = status.state();
       record.completed = std::max(record.completed, status.completed_step());
       record.digest = status.digest();
@@ -93,15 +96,39 @@ class Clock final : public DataReaderListener {
     changed_.notify_all();
   }
 
+  // (Fast DDS 2.9 reports a lost writer only when its participant's lease ends, 5 s: the
+  // heartbeat check in check_silence_locked() is what normally sees a silent participant.)
   void on_liveliness_changed(DataReader* reader, const LivelinessChangedStatus& status) override {
-    if (status.not_alive_count_change <= 0) return;
+    if (status.alive_count > 0 ||
+        (status.not_alive_count_change <= 0 && status.alive_count_change >= 0))
+      return;
     const std::lock_guard lock(mutex_);
     ParticipantRecord& record = table_.at(participant_of_reader_.at(reader));
-    if (record.seen && record.state != control::DONE) record.lost = true;
+    if (record.seen && record.state != control::DONE && !record.lost) {
+      record.lost = true;
+      record.lost_how = "DDS liveliness lost";
+    }
     changed_.notify_all();
   }
 
  private:
+  // A participant that said nothing for the liveliness timeout (its statuses repeat five times
+  // per timeout) is lost; the clock repeats its own latest grant as often, for the same reason.
+  void heartbeat_locked() {
+    const auto now = SteadyClock::now();
+    const auto timeout = std::chrono::duration<double>(options_.liveliness_timeout_s);
+    for (auto& [name, record] : table_)
+      if (record.seen && !record.lost && record.state != control::DONE &&
+          now - record.last_heard > timeout) {
+        record.lost = true;
+        record.lost_how = "nothing from it for " +
+                          std::to_string(static_cast<int>(options_.liveliness_timeout_s * 1000)) +
+                          " ms";
+      }
+    if (now - last_grant_sent_ > timeout / 5)
+      publish_grant_locked(granted_, last_grant_complete_, last_grant_abort_, last_grant_reason_);
+  }
+
   std::int64_t min_completed_locked() const {
     std::int64_t minimum = options_.final_step;
     for (const auto& [name, record] : table_) minimum = std::min(minimum, record.completed);
@@ -120,6 +147,10 @@ class Clock final : public DataReaderListener {
     grant.abort(abort);
     grant.reason(reason);
     if (!grant_writer_->write(&grant)) spdlog::error("clock: could not publish a grant");
+    last_grant_sent_ = SteadyClock::now();
+    last_grant_complete_ = complete;
+    last_grant_abort_ = abort;
+    last_grant_reason_ = reason;
   }
 
   void extend_grant_locked() {
@@ -235,6 +266,10 @@ class Clock final : public DataReaderListener {
   std::condition_variable changed_;
   bool running_ = false;
   std::int64_t granted_ = -1;
+  SteadyClock::time_point last_grant_sent_{};
+  bool last_grant_complete_ = false;
+  bool last_grant_abort_ = false;
+  std::string last_grant_reason_;
   std::unique_ptr<runtime::DdsContext> dds_;
   DataWriter* grant_writer_ = nullptr;
 };
@@ -257,13 +292,22 @@ int Clock::run(nlohmann::json& result) {
       return entry.second.seen && entry.second.state != control::STARTING;
     });
     if (all_ready) break;
-    for (const auto& [name, record] : table_)
+    heartbeat_locked();
+    for (const auto& [name, record] : table_) {
       if (record.state == control::FAILED) {
         abort_locked("participant '" + name + "' failed before the start: " + record.detail,
                      result);
         result["failed_participant"] = name;
         return ExitCode::kExitFailed;
       }
+      if (record.lost) {
+        abort_locked("participant '" + name + "' stopped responding before the start (" +
+                         record.lost_how + ")",
+                     result);
+        result["failed_participant"] = name;
+        return ExitCode::kExitFailed;
+      }
+    }
     if (runtime::stop_requested()) {
       abort_locked("clock interrupted before the start", result);
       return ExitCode::kExitInterrupted;
@@ -329,6 +373,7 @@ int Clock::run(nlohmann::json& result) {
   std::int64_t last_min = min_completed_locked();
   for (;;) {
     changed_.wait_for(lock, std::chrono::milliseconds(20));
+    heartbeat_locked();
     for (const auto& [name, record] : table_) {
       if (record.state == control::FAILED) {
         abort_locked("participant '" + name + "' failed: " + record.detail, result);
@@ -337,7 +382,7 @@ int Clock::run(nlohmann::json& result) {
       }
       if (record.lost) {
         abort_locked("participant '" + name + "' stopped responding at step " +
-                         std::to_string(record.completed + 1) + " (DDS liveliness lost)",
+                         std::to_string(record.completed + 1) + " (" + record.lost_how + ")",
                      result);
         result["failed_participant"] = name;
         return ExitCode::kExitFailed;

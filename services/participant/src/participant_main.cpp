@@ -57,6 +57,7 @@ int participant_main(int argc, char** argv, std::string_view program,
     host.window_steps = lockstep.window_steps;
     host.ready_timeout_s = lockstep.ready_timeout_s;
     host.stall_timeout_s = lockstep.stall_timeout_s;
+    host.liveliness_timeout_s = lockstep.liveliness_timeout_s;
     host.record_batches = settings.record && settings.record->batched;
     host.real_time = lockstep.real_time;
     host.engine.skip_missing_steps = lockstep.real_time;

@@ -144,9 +144,11 @@ RunSettings run_settings(const runtime::CommandLine& args, const scenario::Loade
   settings.dds.domain_id = scenario.domain_id();
   settings.dds.run_id = scenario.run_id();
   apply_deployment(loaded, settings);
-  // Servers named on the command line are the lab's own: maglev-run starts only the scenario's.
-  if (!args.values("discovery-server").empty()) settings.servers_to_start.clear();
   settings.dds = dds_settings(args, settings.dds);
+  // Servers named on the command line replace the scenario's; maglev-run starts those on its
+  // host (a lab that runs its own gives them `start: false` in the scenario instead).
+  if (!args.values("discovery-server").empty())
+    settings.servers_to_start = settings.dds.discovery_servers;
 
   settings.log_level = args.value("log-level").value_or("");
   if (scenario.has_record() || args.value("record")) {

@@ -99,6 +99,7 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
   session.window_steps = setup_.lockstep.window_steps;
   session.ready_timeout_s = setup_.lockstep.ready_timeout_s;
   session.stall_timeout_s = setup_.lockstep.stall_timeout_s;
+  session.liveliness_timeout_s = setup_.lockstep.liveliness_timeout_s;
   session.real_time = true;
   session.base_step_ns = setup_.base_step_ns;
   session_ = std::make_unique<runtime::LockstepSession>(*dds_, session, *this);

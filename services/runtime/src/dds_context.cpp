@@ -5,6 +5,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
@@ -50,6 +51,12 @@ void apply_transport(DomainParticipantQos& qos, const DdsSettings& settings, Dis
   const std::vector<std::string> addresses =
       local ? std::vector<std::string>{"127.0.0.1"} : resolve_interfaces(settings.interfaces);
   udp->interfaceWhiteList = addresses;  // empty: every interface
+  // Fast DDS sends to a peer whose address is one of this host's own through loopback (a
+  // discovery server on the clock's host, a second process on it): loopback must be allowed
+  // too, or those messages are silently dropped. It never leaves the host.
+  if (!addresses.empty() &&
+      std::find(addresses.begin(), addresses.end(), "127.0.0.1") == addresses.end())
+    udp->interfaceWhiteList.push_back("127.0.0.1");
   if (settings.transport == TransportProfile::kPeers)
     udp->maxInitialPeersRange = kPeerParticipantIds;
   transport.user_transports.push_back(udp);

@@ -31,8 +31,12 @@ class LockstepSession::GrantListener final : public DataReaderListener {
   }
   // The clock's grant writer asserts its liveliness: losing it (the clock died, froze, or its
   // host went off the network) ends this participant's run instead of waiting for a stall.
+  // (Fast DDS 2.9 reports a lost writer only when its participant's lease ends, 5 s; the
+  // heartbeats below see a silent clock sooner.)
   void on_liveliness_changed(DataReader*, const LivelinessChangedStatus& status) override {
-    if (status.not_alive_count_change > 0 && status.alive_count == 0) session_.on_clock_lost();
+    if (status.alive_count == 0 &&
+        (status.not_alive_count_change > 0 || status.alive_count_change < 0))
+      session_.on_clock_lost("its DDS liveliness ended");
   }
 
  private:
@@ -57,10 +61,31 @@ LockstepSession::LockstepSession(DdsContext& dds, SessionOptions options, Lockst
       StatusMask::data_available() << StatusMask::liveliness_changed());
 }
 
-void LockstepSession::on_clock_lost() {
+void LockstepSession::on_clock_lost(const std::string& how) {
   const std::lock_guard lock(mutex_);
   if (run_complete_ || ended_locked()) return;
-  fail_locked("lost the clock (no DDS liveliness from it for 2 s)");
+  clock_lost_ = true;
+  fail_locked("lost the clock: " + how);
+}
+
+void LockstepSession::heartbeat_locked() {
+  const auto now = Clock::now();
+  if (status_sent_ && now - last_status_sent_ >= heartbeat_interval()) {
+    if (!status_writer_->write(&last_status_))
+      spdlog::error("{}: could not publish its status", options_.name);
+    last_status_sent_ = now;
+  }
+  if (clock_heard_ && !run_complete_ && !ended_locked() &&
+      now - last_grant_heard_ > std::chrono::duration<double>(options_.liveliness_timeout_s)) {
+    clock_lost_ = true;
+    fail_locked("lost the clock: nothing from it for " +
+                std::to_string(static_cast<int>(options_.liveliness_timeout_s * 1000)) + " ms");
+  }
+}
+
+std::chrono::steady_clock::duration LockstepSession::heartbeat_interval() const {
+  return std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(options_.liveliness_timeout_s / kHeartbeatsPerTimeout));
 }
 
 // The DdsContext that owns the session's entities must be destroyed first (see the header).
@@ -71,6 +96,8 @@ void LockstepSession::on_grant(std::int64_t through, bool complete, bool abort,
                                std::int64_t start_wall_ns) {
   const std::lock_guard lock(mutex_);
   if (run_id != options_.run_id) return;
+  clock_heard_ = true;
+  last_grant_heard_ = Clock::now();
   if (start_wall_ns != 0) start_wall_ns_ = start_wall_ns;
   if (abort) {
     aborted_ = true;
@@ -83,7 +110,7 @@ void LockstepSession::on_grant(std::int64_t through, bool complete, bool abort,
     changed_.notify_all();
     return;
   }
-  if (ended_locked()) return;
+  if (ended_locked() || through < 0) return;  // through < 0: the clock's heartbeat before step 0
   try {
     task_.grant_through(through);
   } catch (const std::exception& error) {
@@ -162,6 +189,10 @@ void LockstepSession::report_locked(int state, const std::string& detail) {
   last_reported_ = task_.completed_step();
   if (!status_writer_->write(&status))
     spdlog::error("{}: could not publish its status", options_.name);
+  // Repeated while nothing newer is said: the clock takes silence as a dead participant.
+  last_status_ = std::move(status);
+  last_status_sent_ = Clock::now();
+  status_sent_ = true;
 }
 
 void LockstepSession::fail(const std::string& message) {
@@ -218,6 +249,7 @@ int LockstepSession::run() {
         reported_missing = missing;
         spdlog::debug("{}: waiting for {}", options_.name, missing);
       }
+      heartbeat_locked();
     }
     if (stop_requested()) {
       const std::lock_guard lock(mutex_);
@@ -242,10 +274,13 @@ int LockstepSession::run() {
 
   std::unique_lock lock(mutex_);
   for (;;) {
-    changed_.wait_for(lock, std::chrono::milliseconds(50));
+    changed_.wait_for(
+        lock, std::min<Clock::duration>(heartbeat_interval(), std::chrono::milliseconds(50)));
+    heartbeat_locked();
     if (!failure_.empty()) {
       lock.unlock();
-      wait_for_status_delivery();
+      // The clock should hear why we stop, unless it is the clock we lost.
+      if (!clock_lost_) wait_for_status_delivery();
       return kExitFailed;
     }
     if (aborted_) {

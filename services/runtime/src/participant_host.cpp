@@ -190,7 +190,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
       *dds_,
       SessionOptions{options_.name, options_.dds.run_id, options_.window_steps,
                      options_.ready_timeout_s, options_.stall_timeout_s, options_.real_time,
-                     options_.engine.base_step_ns},
+                     options_.engine.base_step_ns, options_.liveliness_timeout_s},
       *this);
 }
 

@@ -210,7 +210,7 @@ LockstepSettings effective_lockstep(const Scenario& scenario) {
   // proto2 getters return the schema defaults for unset fields and for an absent message.
   const Lockstep& lockstep = scenario.lockstep();
   return {lockstep.window_steps(), lockstep.ready_timeout_s(), lockstep.stall_timeout_s(),
-          lockstep.mode() == Lockstep::REAL_TIME};
+          lockstep.mode() == Lockstep::REAL_TIME, lockstep.liveliness_timeout_s()};
 }
 
 }  // namespace maglev::scenario

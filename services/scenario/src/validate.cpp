@@ -631,6 +631,12 @@ void validate(const Scenario& scenario, DiagnosticSink& sink) {
   if (check.positive("lockstep", "stall_timeout_s", lockstep.stall_timeout_s())) {
     check.time("lockstep", "stall_timeout_s", lockstep.stall_timeout_s());
   }
+  // At least 10 ms (heartbeats every fifth of it must stay cheap), at most the stall timeout.
+  if (lockstep.stall_timeout_s() >= 0.01 && std::isfinite(lockstep.stall_timeout_s()))
+    check.in_range("lockstep", "liveliness_timeout_s", lockstep.liveliness_timeout_s(), 0.01,
+                   lockstep.stall_timeout_s());
+  else
+    check.positive("lockstep", "liveliness_timeout_s", lockstep.liveliness_timeout_s());
 
   if (scenario.has_record()) {
     const Record& record = scenario.record();

@@ -29,7 +29,8 @@ struct RunSettings {
   std::string log_level;
   // Set when the run is recorded: by --record FILE, or the scenario's `record` block.
   std::optional<RecordSettings> record;
-  // Where the discovery server(s) of the scenario are to be started by maglev-run.
+  // The discovery servers maglev-run starts where they are local (the scenario's with
+  // `start: true`, or those of --discovery-server).
   std::vector<deployment::DiscoveryServerSettings> servers_to_start;
 };
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "maglev/runtime/dds_context.hpp"
+#include "maglev_common.h"
 
 namespace maglev::runtime {
 
@@ -51,6 +52,9 @@ struct SessionOptions {
   double stall_timeout_s = 10.0;
   bool real_time = false;         // steps paced by the wall clock (no report when blocked)
   std::int64_t base_step_ns = 0;  // real time: to know each step's deadline
+  // Nothing from the clock for this long (no grant, no heartbeat): the run ends here. Every
+  // participant repeats its status as often, so the clock sees a silent one as lost.
+  double liveliness_timeout_s = 1.0;
 };
 
 // Destroy the DdsContext before the session: its entities' listener threads call into it.
@@ -85,7 +89,11 @@ class LockstepSession {
   bool ended_locked() const { return !failure_.empty() || aborted_; }
   void on_grant(std::int64_t through, bool complete, bool abort, const std::string& reason,
                 std::uint32_t run_id, std::int64_t start_wall_ns);
-  void on_clock_lost();
+  // Heartbeats: a status repeated kHeartbeatsPerTimeout times per liveliness timeout.
+  static constexpr int kHeartbeatsPerTimeout = 5;
+  void on_clock_lost(const std::string& how);
+  void heartbeat_locked();
+  std::chrono::steady_clock::duration heartbeat_interval() const;
   void after_change_locked();
   void report_locked(int state, const std::string& detail);
   void fail_locked(const std::string& message);
@@ -111,6 +119,12 @@ class LockstepSession {
   std::int64_t start_wall_ns_ = 0;
   std::vector<double> lateness_us_;
   std::uint64_t late_steps_ = 0;
+  control::ParticipantStatus last_status_;
+  bool status_sent_ = false;
+  std::chrono::steady_clock::time_point last_status_sent_;
+  bool clock_heard_ = false;
+  bool clock_lost_ = false;
+  std::chrono::steady_clock::time_point last_grant_heard_;
   std::unique_ptr<GrantListener> grant_listener_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* grant_reader_ = nullptr;
