@@ -41,3 +41,6 @@ maglev_unit_test(unit_rig rig LIBS maglev_rig maglev_rig_emulator maglev_rig_io 
 maglev_integration_test(integration_rig integration/rig_test.cpp RUN_SERIAL TRUE)
 target_link_libraries(integration_rig PRIVATE maglev_core)
 maglev_integration_test(integration_reproduction integration/reproduction_test.cpp)
+# Isolated launches, transport profiles, several hosts (network namespaces the test makes).
+maglev_integration_test(integration_deployment integration/deployment_test.cpp)
+target_sources(integration_deployment PRIVATE integration/test_hosts.cpp)
