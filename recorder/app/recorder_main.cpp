@@ -58,10 +58,12 @@ class RecorderTask final : public runtime::LockstepTask {
               runtime::kDataReaderProfile, &batch_listener_, StatusMask::data_available()));
       for (const auto& participant : plan.participants)
         if (!participant.outputs.empty()) producers_.insert(participant.name);
+      expected_writers_.push_back("");  // the batches: counted by producer below
     } else {
       for (std::size_t t = 0; t < info_.topics.size(); ++t) {
         listeners_.push_back(std::make_unique<Listener>(*this, t));
         const auto& topic = info_.topics[t];
+        expected_writers_.push_back(plan.producer_of_topic.at(topic.topic));
         readers_.emplace_back(
             topic.topic, dds_->create_reader(
                              dds_->topic(topic.topic, runtime::raw_type_support(topic.type_name)),
@@ -82,14 +84,22 @@ class RecorderTask final : public runtime::LockstepTask {
   int run() { return session_->run(); }
 
   std::string unmatched_connections() override {
-    std::string missing = runtime::describe_unmatched({}, {}, readers_);
+    std::string missing = runtime::describe_unmatched(*dds_, {}, {}, readers_, expected_writers_);
     if (!producers_.empty()) {
-      // One batch writer per producer must have matched.
-      SubscriptionMatchedStatus status;
-      readers_.front().second->get_subscription_matched_status(status);
-      if (static_cast<std::size_t>(status.current_count) < producers_.size())
+      // The batch writer of every producer must have matched.
+      const auto matched = dds_->matched_writer_participants(readers_.front().second);
+      std::string waiting;
+      std::size_t found = 0;
+      for (const auto& name : producers_) {
+        if (std::find(matched.begin(), matched.end(), name) != matched.end())
+          ++found;
+        else
+          waiting += (waiting.empty() ? "" : ", ") + name;
+      }
+      if (!waiting.empty())
         missing += (missing.empty() ? "" : "; ") + std::string("sample batches ") +
-                   std::to_string(status.current_count) + "/" + std::to_string(producers_.size());
+                   std::to_string(found) + "/" + std::to_string(producers_.size()) + " (" +
+                   waiting + ")";
     }
     return missing;
   }
@@ -200,6 +210,7 @@ class RecorderTask final : public runtime::LockstepTask {
   BatchListener batch_listener_{*this};
   std::map<std::string, std::size_t> topic_index_;
   std::set<std::string> producers_;
+  std::vector<std::string> expected_writers_;  // per reader: its producer ("" for the batches)
   std::vector<std::pair<std::string, DataReader*>> readers_;
   std::unique_ptr<runtime::DdsContext> dds_;
   std::unique_ptr<runtime::LockstepSession> session_;

@@ -1,11 +1,14 @@
 // End-to-end tests of the lockstep backbone: real processes, real DDS participants.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
+#include "maglev/launcher/child_process.hpp"
 #include "process_runner.hpp"
 
 namespace maglev::testing {
@@ -13,7 +16,9 @@ namespace {
 
 using std::chrono::seconds;
 
-std::filesystem::path scenario(const std::string& name) { return source_dir() / "scenarios" / name; }
+std::filesystem::path scenario(const std::string& name) {
+  return source_dir() / "scenarios" / name;
+}
 
 std::vector<std::string> run_argv(const std::filesystem::path& file, int domain,
                                   std::vector<std::string> extra = {}) {
@@ -23,16 +28,19 @@ std::vector<std::string> run_argv(const std::filesystem::path& file, int domain,
   return argv;
 }
 
-
 std::string short_damped(const TempDir& dir, const std::string& duration = "0.3") {
-  return dir.write("damped.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", duration}})).string();
+  return dir
+      .write("damped.pbtxt",
+             scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", duration}}))
+      .string();
 }
 
 TEST(Lockstep, DistributedRunCompletesWithTheExpectedSteps) {
   TempDir dir;
   const auto file = short_damped(dir);
   const auto summary = dir.path("summary.json");
-  const auto r = run_command(run_argv(file, test_domain(0), {"--summary-json", summary.string()}), seconds(60));
+  const auto r = run_command(run_argv(file, test_domain(0), {"--summary-json", summary.string()}),
+                             seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto s = read_json(summary);
   EXPECT_EQ(s["steps"], 3000);
@@ -53,7 +61,8 @@ TEST(Lockstep, DistributedRunCompletesWithTheExpectedSteps) {
 TEST(Lockstep, SameScenarioSameDigestWhateverTheLoad) {
   TempDir dir;
   const auto file = short_damped(dir);
-  const auto quiet = run_command(run_argv(file, test_domain(1), {"--summary-json", dir.path("a.json").string()}), seconds(60));
+  const auto quiet = run_command(
+      run_argv(file, test_domain(1), {"--summary-json", dir.path("a.json").string()}), seconds(60));
   ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
   // Again with both cores saturated by busy loops: scheduling changes, samples must not.
   const auto loaded = run_command(
@@ -70,8 +79,12 @@ TEST(Lockstep, SameScenarioSameDigestWhateverTheLoad) {
   EXPECT_EQ(a["participants"], b["participants"]);
   // The digest does see a change: another seed gives other sensor noise.
   const auto reseeded = dir.write(
-      "reseeded.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "0.3"}, {"seed", "2"}}));
-  const auto other = run_command(run_argv(reseeded, test_domain(3), {"--fused", "--summary-json", dir.path("c.json").string()}), seconds(60));
+      "reseeded.pbtxt",
+      scenario_variant(scenario("bogie_damped.pbtxt"), {{"duration_s", "0.3"}, {"seed", "2"}}));
+  const auto other =
+      run_command(run_argv(reseeded, test_domain(3),
+                           {"--fused", "--summary-json", dir.path("c.json").string()}),
+                  seconds(60));
   ASSERT_EQ(other.exit_code, 0) << other.err;
   EXPECT_NE(read_json(dir.path("c.json"))["digest"], a["digest"]);
 }
@@ -80,9 +93,13 @@ TEST(Lockstep, FusedRunEqualsDistributedRun) {
   TempDir dir;
   for (const char* name : {"bogie_damped.pbtxt", "bogie_passive.pbtxt", "bogie_step2.pbtxt"}) {
     const auto file = dir.write(name, scenario_variant(scenario(name), {{"duration_s", "1.2"}}));
-    const auto distributed = run_command(run_argv(file, test_domain(4), {"--summary-json", dir.path("d.json").string()}), seconds(90));
+    const auto distributed =
+        run_command(run_argv(file, test_domain(4), {"--summary-json", dir.path("d.json").string()}),
+                    seconds(90));
     ASSERT_EQ(distributed.exit_code, 0) << name << distributed.err;
-    const auto fused = run_command(run_argv(file, test_domain(4), {"--fused", "--summary-json", dir.path("f.json").string()}), seconds(60));
+    const auto fused = run_command(
+        run_argv(file, test_domain(4), {"--fused", "--summary-json", dir.path("f.json").string()}),
+        seconds(60));
     ASSERT_EQ(fused.exit_code, 0) << name << fused.err;
     const auto d = read_json(dir.path("d.json"));
     const auto f = read_json(dir.path("f.json"));
@@ -95,7 +112,8 @@ TEST(Lockstep, FusedRunEqualsDistributedRun) {
 
 TEST(Lockstep, BadScenarioFailsBeforeAnyProcessStarts) {
   TempDir dir;
-  const auto bad = dir.write("bad.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"), {{"force_per_amp_n_per_a", "-40"}}));
+  const auto bad = dir.write("bad.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"),
+                                                           {{"force_per_amp_n_per_a", "-40"}}));
   const auto r = run_command(run_argv(bad, test_domain(5)), seconds(30));
   EXPECT_EQ(r.exit_code, 4);
   EXPECT_NE(r.err.find("bad.pbtxt:"), std::string::npos) << r.err;
@@ -108,10 +126,41 @@ TEST(Lockstep, BadScenarioFailsBeforeAnyProcessStarts) {
 TEST(Lockstep, AParticipantThatNeverStartsIsNamed) {
   TempDir dir;
   const auto file = short_damped(dir);
-  const auto r = run_command(run_argv(file, test_domain(6), {"--skip", "sensors", "--ready-timeout", "2"}), seconds(60));
+  const auto r = run_command(
+      run_argv(file, test_domain(6), {"--skip", "sensors", "--ready-timeout", "2"}), seconds(60));
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("never started: sensors"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("never started: plant"), std::string::npos) << r.err;
+}
+
+// Issue 12 row 15: a foreign reader of a run's topic (a monitor, a viewer, here a recorder the
+// scenario does not have) must not stand in for the scenario's own consumer.
+TEST(Lockstep, AForeignReaderDoesNotCountAsTheConsumer) {
+  TempDir dir;
+  const auto file = short_damped(dir);
+  const auto foreign = dir.write("foreign.pbtxt", scenario_variant(file, {}) + "record { path: \"" +
+                                                      dir.path("foreign.mcap").string() +
+                                                      "\" transport: PER_TOPIC }\n");
+  const int domain = test_domain(11);
+  const std::vector<std::string> session = {"--session", "foreign"};
+  // It reads every data topic of the run, bogie/truth included, from before the run starts.
+  launcher::ChildProcess reader(
+      "foreign",
+      {(bin_dir() / "maglev-recorder").string(), "--scenario", foreign.string(), "--participant",
+       "recorder", "--domain", std::to_string(domain), "--session", "foreign"});
+  auto argv = run_argv(file, domain, {"--skip", "sensors", "--ready-timeout", "3"});
+  argv.insert(argv.end(), session.begin(), session.end());
+  const auto r = run_command(argv, seconds(60));
+  reader.send_signal(SIGINT);  // a clean exit: no shared-memory segments left behind
+  for (int i = 0; i < 100 && reader.running(); ++i) {
+    int status = 0;
+    if (waitpid(reader.pid(), &status, WNOHANG) == reader.pid()) reader.set_exited(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("plant (waiting for readers of bogie/truth 0/1 (sensors))"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Lockstep, AParticipantThatDiesIsNamed) {
@@ -128,33 +177,38 @@ TEST(Lockstep, AParticipantThatDiesIsNamed) {
   });
   ASSERT_TRUE(killed);
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("process 'controller' failed (killed by signal 9"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("process 'controller' failed (killed by signal 9"), std::string::npos)
+      << r.err;
   EXPECT_TRUE(find_processes({std::to_string(domain), "--qos"}).empty()) << "processes left behind";
 }
 
 TEST(Lockstep, AModelErrorStopsTheRunAndIsNamed) {
   TempDir dir;
   // 20 kN down for 0.1 s drives the bogie onto the rail.
-  const auto file = dir.write("crash.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"),
-                                                              {{"duration_s", "1.3"}, {"amplitude", "-20000.0"}}));
+  const auto file = dir.write("crash.pbtxt",
+                              scenario_variant(scenario("bogie_damped.pbtxt"),
+                                               {{"duration_s", "1.3"}, {"amplitude", "-20000.0"}}));
   const auto r = run_command(run_argv(file, test_domain(8)), seconds(60));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("process 'plant' failed"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("touched the rail"), std::string::npos) << r.err;
   // The fused run says the same, writes its summary, and closes its recording saying why.
-  const auto fused = run_command(run_argv(file, test_domain(8), {"--fused", "--summary-json", dir.path("f.json").string(),
-                                                                 "--record", dir.path("f.mcap").string()}),
+  const auto fused = run_command(run_argv(file, test_domain(8),
+                                          {"--fused", "--summary-json", dir.path("f.json").string(),
+                                           "--record", dir.path("f.mcap").string()}),
                                  seconds(60));
   EXPECT_EQ(fused.exit_code, 1) << fused.err;
   const auto summary = read_json(dir.path("f.json"));
   EXPECT_EQ(summary["status"], "failed");
   EXPECT_EQ(summary["failed_participant"], "plant");
   EXPECT_NE(summary["message"].get<std::string>().find("touched the rail"), std::string::npos);
-  const auto info = run_command({(bin_dir() / "maglev-rec").string(), "info", dir.path("f.mcap").string(), "--json"},
-                                seconds(30));
+  const auto info = run_command(
+      {(bin_dir() / "maglev-rec").string(), "info", dir.path("f.mcap").string(), "--json"},
+      seconds(30));
   ASSERT_EQ(info.exit_code, 0) << info.out;
-  EXPECT_NE(nlohmann::json::parse(info.out)["end"]["reason"].get<std::string>().find("'plant' failed"),
-            std::string::npos);
+  EXPECT_NE(
+      nlohmann::json::parse(info.out)["end"]["reason"].get<std::string>().find("'plant' failed"),
+      std::string::npos);
 }
 
 TEST(Lockstep, InterruptStopsEveryProcessCleanly) {
@@ -190,12 +244,15 @@ TEST(Lockstep, PrintedCommandsRunTheScenarioByHand) {
   // Start them all as a user would, from a shell, and wait for the clock.
   std::string script;
   for (std::size_t i = 0; i + 1 < lines.size(); ++i) script += lines[i] + " & ";
-  script += lines.back() + " --result-json " + dir.path("result.json").string() + "; rc=$?; wait; exit $rc";
+  script += lines.back() + " --result-json " + dir.path("result.json").string() +
+            "; rc=$?; wait; exit $rc";
   const auto r = run_command({"/bin/sh", "-c", script}, seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto result = read_json(dir.path("result.json"));
   EXPECT_EQ(result["status"], "ok");
-  const auto fused = run_command(run_argv(file, domain, {"--fused", "--summary-json", dir.path("f.json").string()}), seconds(60));
+  const auto fused = run_command(
+      run_argv(file, domain, {"--fused", "--summary-json", dir.path("f.json").string()}),
+      seconds(60));
   ASSERT_EQ(fused.exit_code, 0);
   EXPECT_EQ(result["digest"], read_json(dir.path("f.json"))["digest"]);
 }

@@ -46,13 +46,16 @@ int participant_main(int argc, char** argv, std::string_view program,
     host.engine.base_step_ns = plan.base_step_ns;
     host.engine.period_steps = me.period_steps;
     host.engine.final_step = plan.total_steps - 1;
-    for (const auto& input : me.inputs)
-      host.engine.input_producer_periods.push_back(
-          plan.participant(plan.producer_of_topic.at(input.topic)).period_steps);
+    for (const auto& input : me.inputs) {
+      const std::string& producer = plan.producer_of_topic.at(input.topic);
+      host.engine.input_producer_periods.push_back(plan.participant(producer).period_steps);
+      host.expected_writers.push_back(producer);
+    }
     for (const auto& output : me.outputs) {
       const auto consumers = plan.consumers_of_topic.find(output.topic);
-      host.expected_readers.push_back(
-          consumers == plan.consumers_of_topic.end() ? 0 : consumers->second.size());
+      host.expected_readers.push_back(consumers == plan.consumers_of_topic.end()
+                                          ? std::vector<std::string>{}
+                                          : consumers->second);
     }
     host.window_steps = lockstep.window_steps;
     host.ready_timeout_s = lockstep.ready_timeout_s;

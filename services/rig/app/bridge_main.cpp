@@ -203,9 +203,12 @@ int bridge(const runtime::CommandLine& args) {
   setup.final_step = plan.total_steps - 1;
   for (const auto& output : me.outputs) {
     const auto consumers = plan.consumers_of_topic.find(output.topic);
-    setup.expected_readers.push_back(
-        consumers == plan.consumers_of_topic.end() ? 0 : consumers->second.size());
+    setup.expected_readers.push_back(consumers == plan.consumers_of_topic.end()
+                                         ? std::vector<std::string>{}
+                                         : consumers->second);
   }
+  for (const auto& input : me.inputs)
+    setup.expected_writers.push_back(plan.producer_of_topic.at(input.topic));
   setup.lead_stride = lead_stride(plan, me, settings);
   setup.config = scenario::to_rig_bridge_config(message->rig_bridge());
   // The command line overrides the scenario (a lab's device path, a first cautious run).

@@ -127,7 +127,8 @@ int RigBridge::run() {
 }
 
 std::string RigBridge::unmatched_connections() {
-  return runtime::describe_unmatched(writers_, setup_.expected_readers, readers_, batch_writer_);
+  return runtime::describe_unmatched(*dds_, writers_, setup_.expected_readers, readers_,
+                                     setup_.expected_writers, batch_writer_);
 }
 
 void RigBridge::grant_through(std::int64_t) {

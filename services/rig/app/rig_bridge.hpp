@@ -44,7 +44,10 @@ struct BridgeSetup {
   std::int64_t base_step_ns = 0;
   std::uint32_t period_steps = 1;
   std::int64_t final_step = 0;
-  std::vector<std::size_t> expected_readers;  // maggy/field, maggy/pwm_applied
+  // The participants that read maggy/field and maggy/pwm_applied; the one that writes the
+  // commands (the controller: commands from anyone else never count as connected).
+  std::vector<std::vector<std::string>> expected_readers;
+  std::vector<std::string> expected_writers;
   // Every reader of maggy/field reads only steps that are multiples of this (the gcd of their
   // periods; 1 when a reader takes every step, or the recorder reads the topics themselves):
   // those records of a read are written first, so a 1 kHz controller gets the freshest record

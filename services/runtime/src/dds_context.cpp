@@ -1,16 +1,21 @@
 #include "maglev/runtime/dds_context.hpp"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 
 namespace maglev::runtime {
@@ -108,8 +113,69 @@ void load_profiles_once(const std::filesystem::path& qos_file) {
 }
 }  // namespace
 
+// Every match of this participant's writers and readers, and the names of the participants
+// they are matched with. Entities without a listener of their own for matches (all of ours)
+// report them here.
+class DdsContext::Matches final : public DomainParticipantListener {
+ public:
+  void on_participant_discovery(
+      DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const std::lock_guard lock(mutex_);
+    const auto prefix = info.info.m_guid.guidPrefix;
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT)
+      names_.erase(prefix);
+    else
+      names_[prefix] = info.info.m_participantName.to_string();
+  }
+  void on_publication_matched(DataWriter* writer, const PublicationMatchedStatus& status) override {
+    record(readers_of_[writer], status.last_subscription_handle, status.current_count_change);
+  }
+  void on_subscription_matched(DataReader* reader,
+                               const SubscriptionMatchedStatus& status) override {
+    record(writers_of_[reader], status.last_publication_handle, status.current_count_change);
+  }
+
+  std::vector<std::string> names(const void* entity, bool writer) const {
+    const std::lock_guard lock(mutex_);
+    std::vector<std::string> found;
+    const auto& table = writer ? readers_of_ : writers_of_;
+    const auto matched = table.find(entity);
+    if (matched == table.end()) return found;
+    for (const auto& guid : matched->second) {
+      const auto name = names_.find(guid.guidPrefix);
+      found.push_back(name == names_.end() ? "?" : name->second);
+    }
+    return found;
+  }
+
+ private:
+  using Guid = eprosima::fastrtps::rtps::GUID_t;
+  void record(std::set<Guid>& set, const InstanceHandle_t& handle, int change) {
+    const std::lock_guard lock(mutex_);
+    const Guid guid = eprosima::fastrtps::rtps::iHandle2GUID(handle);
+    if (change > 0)
+      set.insert(guid);
+    else if (change < 0)
+      set.erase(guid);
+  }
+  mutable std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> names_;
+  std::map<const void*, std::set<Guid>> readers_of_;  // per writer
+  std::map<const void*, std::set<Guid>> writers_of_;  // per reader
+};
+
+std::vector<std::string> DdsContext::matched_reader_participants(const DataWriter* writer) const {
+  return matches_->names(writer, true);
+}
+
+std::vector<std::string> DdsContext::matched_writer_participants(const DataReader* reader) const {
+  return matches_->names(reader, false);
+}
+
 DdsContext::DdsContext(const std::string& participant_name, const DdsSettings& settings,
-                       DiscoveryRole role) {
+                       DiscoveryRole role)
+    : matches_(std::make_unique<Matches>()) {
   const auto& qos_file = settings.qos_file;
   load_profiles_once(qos_file);
   auto* factory = DomainParticipantFactory::get_instance();
@@ -120,8 +186,9 @@ DdsContext::DdsContext(const std::string& participant_name, const DdsSettings& s
                              " has no participant profile 'maglev_participant'");
   participant_qos.name(participant_name);
   apply_transport(participant_qos, settings, role);
-  participant_ =
-      factory->create_participant(static_cast<DomainId_t>(settings.domain_id), participant_qos);
+  participant_ = factory->create_participant(
+      static_cast<DomainId_t>(settings.domain_id), participant_qos, matches_.get(),
+      StatusMask::publication_matched() << StatusMask::subscription_matched());
   if (participant_ == nullptr)
     throw std::runtime_error("cannot create a DDS participant on domain " +
                              std::to_string(settings.domain_id) + " (transport " +

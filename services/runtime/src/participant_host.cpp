@@ -19,39 +19,54 @@ namespace maglev::runtime {
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-std::string describe_unmatched(const std::vector<std::pair<std::string, DataWriter*>>& writers,
-                               const std::vector<std::size_t>& expected_readers,
-                               const std::vector<std::pair<std::string, DataReader*>>& readers) {
+std::string describe_unmatched(const DdsContext& dds,
+                               const std::vector<std::pair<std::string, DataWriter*>>& writers,
+                               const std::vector<std::vector<std::string>>& expected_readers,
+                               const std::vector<std::pair<std::string, DataReader*>>& readers,
+                               const std::vector<std::string>& expected_writers) {
   std::string missing;
   const auto add = [&](const std::string& what) {
     missing += (missing.empty() ? "" : "; ") + what;
   };
+  const auto has = [](const std::vector<std::string>& names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
   for (std::size_t i = 0; i < writers.size(); ++i) {
-    PublicationMatchedStatus status;
-    writers[i].second->get_publication_matched_status(status);
-    const std::size_t expected = i < expected_readers.size() ? expected_readers[i] : 0;
-    if (static_cast<std::size_t>(status.current_count) < expected)
-      add("readers of " + writers[i].first + " " + std::to_string(status.current_count) + "/" +
-          std::to_string(expected));
+    if (i >= expected_readers.size() || expected_readers[i].empty()) continue;
+    const auto matched = dds.matched_reader_participants(writers[i].second);
+    std::string waiting;
+    std::size_t found = 0;
+    for (const auto& name : expected_readers[i]) {
+      if (has(matched, name))
+        ++found;
+      else
+        waiting += (waiting.empty() ? "" : ", ") + name;
+    }
+    if (!waiting.empty())
+      add("readers of " + writers[i].first + " " + std::to_string(found) + "/" +
+          std::to_string(expected_readers[i].size()) + " (" + waiting + ")");
   }
-  for (const auto& [topic, reader] : readers) {
-    SubscriptionMatchedStatus status;
-    reader->get_subscription_matched_status(status);
-    if (status.current_count < 1) add("writer of " + topic);
+  for (std::size_t j = 0; j < readers.size(); ++j) {
+    const auto matched = dds.matched_writer_participants(readers[j].second);
+    const std::string producer = j < expected_writers.size() ? expected_writers[j] : "";
+    if (producer.empty() ? matched.empty() : !has(matched, producer))
+      add("writer of " + readers[j].first + (producer.empty() ? "" : " (" + producer + ")"));
   }
   return missing;
 }
 
-std::string describe_unmatched(std::vector<std::pair<std::string, DataWriter*>> writers,
-                               std::vector<std::size_t> expected_readers,
+std::string describe_unmatched(const DdsContext& dds,
+                               std::vector<std::pair<std::string, DataWriter*>> writers,
+                               std::vector<std::vector<std::string>> expected_readers,
                                const std::vector<std::pair<std::string, DataReader*>>& readers,
+                               const std::vector<std::string>& expected_writers,
                                DataWriter* batch_writer) {
-  expected_readers.resize(writers.size(), 0);
+  expected_readers.resize(writers.size());
   if (batch_writer != nullptr) {
     writers.emplace_back(topics::kRecordBatch, batch_writer);
-    expected_readers.push_back(1);  // the recorder
+    expected_readers.push_back({topics::kRecorderParticipant});
   }
-  return describe_unmatched(writers, expected_readers, readers);
+  return describe_unmatched(dds, writers, expected_readers, readers, expected_writers);
 }
 
 // A component driven by a StepEngine, as a lockstep task: samples in from the readers'
@@ -65,7 +80,8 @@ class ParticipantHost::Impl final : public LockstepTask {
   int run() { return session_->run(); }
 
   std::string unmatched_connections() override {
-    return describe_unmatched(writers_, options_.expected_readers, readers_, batch_writer_);
+    return describe_unmatched(*dds_, writers_, options_.expected_readers, readers_,
+                              options_.expected_writers, batch_writer_);
   }
   void grant_through(std::int64_t step) override {
     engine_.grant_through(step);

@@ -66,6 +66,8 @@ std::filesystem::path default_qos_file() {
 
 const char* build_version();  // generated at build time (cmake/version.cmake)
 
-const char* software_version() { return build_version(); }
+const char* software_version() {
+  return build_version();
+}
 
 }  // namespace maglev::runtime

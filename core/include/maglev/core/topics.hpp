@@ -10,6 +10,8 @@ inline constexpr const char* kBogieCoilCurrent = "bogie/coil_current";
 
 // Producers hand their samples to the recorder in batches on this topic (Record.transport).
 inline constexpr const char* kRecordBatch = "maglev/record/batch";
+// The recorder's reserved participant name (the batches' only reader).
+inline constexpr const char* kRecorderParticipant = "recorder";
 
 inline constexpr const char* kMaggyTruth = "maggy/truth";
 inline constexpr const char* kMaggyField = "maggy/field";      // simulated sensors or the rig

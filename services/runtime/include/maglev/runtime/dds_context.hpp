@@ -17,6 +17,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -57,7 +58,18 @@ class DdsContext {
       const eprosima::fastdds::dds::StatusMask& mask);
   eprosima::fastdds::dds::DomainParticipant& participant() { return *participant_; }
 
+  // The names of the participants whose readers are matched with `writer` (whose writers with
+  // `reader`), as they announced themselves ("?" for one not discovered yet). Readiness counts
+  // the scenario's own consumers by name, so a monitor or viewer on the same topic never
+  // stands in for one.
+  std::vector<std::string> matched_reader_participants(
+      const eprosima::fastdds::dds::DataWriter* writer) const;
+  std::vector<std::string> matched_writer_participants(
+      const eprosima::fastdds::dds::DataReader* reader) const;
+
  private:
+  class Matches;
+  std::unique_ptr<Matches> matches_;  // outlives the participant (its listener)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -25,7 +25,10 @@ struct HostOptions {
   std::string name;
   deployment::DdsSettings dds;
   StepEngineConfig engine;
-  std::vector<std::size_t> expected_readers;  // per output port: consumers named by the scenario
+  // Per output port, the participants the scenario has read it; per input port, the one that
+  // writes it. The run starts only once exactly these are matched (by name).
+  std::vector<std::vector<std::string>> expected_readers;
+  std::vector<std::string> expected_writers;
   std::uint32_t window_steps = 64;  // the clock's window; progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
@@ -45,16 +48,25 @@ enum ExitCode : int {
   kExitInterrupted = 130,
 };
 
-// What of `writers` (with the readers each should have) and `readers` is not matched yet.
+class DdsContext;
+
+// What of `writers` (each with the participants that must read it) and `readers` (each with
+// the participant that must write it, "" for anyone) is not matched yet, e.g.
+// "readers of bogie/truth 0/1 (sensors); writer of bogie/coil_current (amplifier)". Only the
+// named participants count: a monitor reading a topic is not its consumer.
 std::string describe_unmatched(
+    const DdsContext& dds,
     const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>>& writers,
-    const std::vector<std::size_t>& expected_readers,
-    const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>>& readers);
+    const std::vector<std::vector<std::string>>& expected_readers,
+    const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>>& readers,
+    const std::vector<std::string>& expected_writers);
 // The same, with the recorder's batch writer (when there is one) expecting the recorder.
 std::string describe_unmatched(
+    const DdsContext& dds,
     std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>> writers,
-    std::vector<std::size_t> expected_readers,
+    std::vector<std::vector<std::string>> expected_readers,
     const std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>>& readers,
+    const std::vector<std::string>& expected_writers,
     eprosima::fastdds::dds::DataWriter* batch_writer);
 
 class ParticipantHost {

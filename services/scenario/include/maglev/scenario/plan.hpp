@@ -42,7 +42,7 @@ struct ScenarioPlan {
 };
 
 // The recorder's reserved participant name; it subscribes to every topic of the run.
-inline constexpr const char* kRecorderName = "recorder";
+inline constexpr const char* kRecorderName = topics::kRecorderParticipant;
 
 // The plan with the recorder added: it records every topic and runs every base step.
 // Per-topic recording: it also consumes every topic (so every writer waits for its reader
