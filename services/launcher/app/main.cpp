@@ -142,11 +142,11 @@ int run_fused(const runtime::CommandLine& args, const scenario::LoadedScenario& 
   if (settings.record) fused.record_settings = settings;
   const nlohmann::json result = launcher::run_fused(loaded, fused);
   progress.finish();
-  if (result.value("status", "") == "failed") {
-    spdlog::error("run failed: {}", result.value("message", std::string()));
+  if (const std::string status = result.value("status", ""); status != "ok") {
+    spdlog::error("run {}: {}", status, result.value("message", std::string()));
     if (const auto path = args.value("summary-json"))
       write_json(*path, launcher::summary_json(result));
-    return ExitCode::kExitFailed;
+    return status == "interrupted" ? ExitCode::kExitInterrupted : ExitCode::kExitFailed;
   }
   std::fputs(launcher::format_summary(result).c_str(), stdout);
   std::fflush(stdout);

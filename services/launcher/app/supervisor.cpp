@@ -17,6 +17,7 @@
 #include "maglev/launcher/child_process.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
+#include "maglev/runtime/shm_janitor.hpp"
 
 namespace maglev::launcher {
 
@@ -57,6 +58,11 @@ class Supervisor {
       if (options_.on_tick) options_.on_tick(progress_);
     }
     progress_.finish();
+    // Killed children leave their shared-memory files behind (issue 12 row 12).
+    if (const std::size_t removed = janitor_.sweep(); removed > 0)
+      progress_.print_line(
+          "maglev-run: removed " + std::to_string(removed) +
+          " shared-memory segments and ports left by processes that did not exit cleanly");
     return outcome();
   }
 
@@ -128,11 +134,15 @@ class Supervisor {
   }
 
   // A participant that reported its failure lets the clock abort the others; one that died
-  // silently (a signal, an odd exit) is named here, and the rest are stopped now.
+  // silently (a signal, an odd exit) is named here, and the rest are stopped now. So is
+  // everyone when the clock itself dies by a signal, without ending the run: the recorder
+  // then still closes its file, and nobody is left to be killed.
   void on_abnormal_exit(const ChildProcess& child) {
-    const bool reported =
-        child.exit_code() == ExitCode::kExitFailed || child.exit_code() == ExitCode::kExitAborted;
-    if (child.name() != kClockName && !reported) {
+    const bool reported = child.name() == kClockName
+                              ? child.term_signal() == 0
+                              : child.exit_code() == ExitCode::kExitFailed ||
+                                    child.exit_code() == ExitCode::kExitAborted;
+    if (!reported) {
       stopping_ = true;
       for (auto& other : processes_)
         if (other->running()) {
@@ -236,6 +246,7 @@ class Supervisor {
 
   const SuperviseOptions& options_;
   ProgressLine& progress_;
+  const runtime::ShmJanitor janitor_;  // what /dev/shm held before the launch
   Children processes_;
   Children services_;
   std::map<int, std::pair<ChildProcess*, std::unique_ptr<LineBuffer>>> streams_;

@@ -7,9 +7,10 @@
 #include "maglev/core/digest.hpp"
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/core/step_engine.hpp"
-#include "maglev/runtime/signal_codec.hpp"
 #include "maglev/launcher/recording_setup.hpp"
 #include "maglev/recording/step_order.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev/runtime/signal_codec.hpp"
 #include "maglev/scenario/component_factory.hpp"
 
 namespace maglev::launcher {
@@ -56,7 +57,8 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
       periods.push_back(info.topics[t].period_steps);
     }
     order = std::make_unique<recording::StepOrder>(periods, final_step);
-    recorder = std::make_unique<recording::RecordingWriter>(record_options(*options.record_settings->record), info);
+    recorder = std::make_unique<recording::RecordingWriter>(
+        record_options(*options.record_settings->record), info);
   }
   std::vector<std::uint8_t> bytes;
   for (std::size_t p = 0; p < plan.participants.size(); ++p) {
@@ -86,7 +88,8 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
           ++self.samples;
           self.observer.observe(ctx.time_ns, ctx.period_ns, value);
           if (order) {
-            order->push(recorded_topic.at(port.topic), ctx.step, ctx.time_ns, bytes, recording::wall_clock_ns());
+            order->push(recorded_topic.at(port.topic), ctx.step, ctx.time_ns, bytes,
+                        recording::wall_clock_ns());
             order->drain([&](std::size_t t, std::uint64_t step, std::int64_t time_ns,
                              std::span<const std::uint8_t> cdr, std::uint64_t publish_ns) {
               recorder->write(t, step, time_ns, cdr, publish_ns);
@@ -100,21 +103,47 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
 
   const auto started = SteadyClock::now();
   auto last_progress = started;
-  const auto wall = [&] { return std::chrono::duration<double>(SteadyClock::now() - started).count(); };
+  const auto wall = [&] {
+    return std::chrono::duration<double>(SteadyClock::now() - started).count();
+  };
   const auto progress = [&](std::int64_t completed) {
     if (!options.on_progress) return;
     const double wall_s = wall();
     const double sim_s =
         static_cast<double>(completed + 1) * static_cast<double>(plan.base_step_ns) * 1e-9;
-    options.on_progress({{"step", completed + 1}, {"total", final_step + 1}, {"sim_time_s", sim_s},
-                         {"wall_time_s", wall_s},
-                         {"steps_per_s", wall_s > 0 ? static_cast<double>(completed + 1) / wall_s : 0.0},
-                         {"real_time_factor", wall_s > 0 ? sim_s / wall_s : 0.0}});
+    options.on_progress(
+        {{"step", completed + 1},
+         {"total", final_step + 1},
+         {"sim_time_s", sim_s},
+         {"wall_time_s", wall_s},
+         {"steps_per_s", wall_s > 0 ? static_cast<double>(completed + 1) / wall_s : 0.0},
+         {"real_time_factor", wall_s > 0 ? sim_s / wall_s : 0.0}});
+  };
+  // How a run that did not complete ended: the recording keeps every complete step and says
+  // why; the result says how far it got.
+  const auto ended_early = [&](const std::string& status, const std::string& message,
+                               nlohmann::json extra) {
+    if (recorder) recorder->close(message, order->complete_through());
+    nlohmann::json result = {{"status", status},
+                             {"mode", "fused"},
+                             {"scenario", loaded.scenario.name()},
+                             {"run_id", options.run_id},
+                             {"steps", plan.total_steps},
+                             {"message", message}};
+    result.update(extra);
+    return result;
   };
   for (;;) {
     std::int64_t completed = final_step;
-    for (const auto& member : members) completed = std::min(completed, member.engine->completed_step());
-    if (std::all_of(members.begin(), members.end(), [](const Member& m) { return m.engine->finished(); }))
+    for (const auto& member : members)
+      completed = std::min(completed, member.engine->completed_step());
+    if (runtime::stop_requested())
+      return ended_early("interrupted",
+                         "interrupted by signal " + std::to_string(runtime::stop_signal()) +
+                             " at step " + std::to_string(completed + 1),
+                         {{"completed_step", completed}});
+    if (std::all_of(members.begin(), members.end(),
+                    [](const Member& m) { return m.engine->finished(); }))
       break;
     // The same flow control as the clock's, so memory stays bounded.
     const std::int64_t grant = std::min(completed + window, final_step);
@@ -126,23 +155,19 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
       } catch (const std::exception& error) {
         // As in a distributed run: the recording keeps every complete step and says why it
         // ended; the result names the participant.
-        const std::string message = "participant '" + plan.participants[p].name + "' failed: " + error.what();
-        if (recorder) recorder->close(message, order->complete_through());
-        return {{"status", "failed"},
-                {"mode", "fused"},
-                {"scenario", loaded.scenario.name()},
-                {"run_id", options.run_id},
-                {"steps", plan.total_steps},
-                {"failed_participant", plan.participants[p].name},
-                {"failed_at_step", members[p].engine->completed_step() + 1},
-                {"message", message}};
+        return ended_early(
+            "failed", "participant '" + plan.participants[p].name + "' failed: " + error.what(),
+            {{"failed_participant", plan.participants[p].name},
+             {"failed_at_step", members[p].engine->completed_step() + 1}});
       }
     }
     if (phases == 0) {
       std::string waiting;
       for (std::size_t p = 0; p < members.size(); ++p)
-        waiting += "; " + plan.participants[p].name + " waits for " + members[p].engine->waiting_for();
-      throw std::logic_error("fused run deadlocked at step " + std::to_string(completed + 1) + waiting);
+        waiting +=
+            "; " + plan.participants[p].name + " waits for " + members[p].engine->waiting_for();
+      throw std::logic_error("fused run deadlocked at step " + std::to_string(completed + 1) +
+                             waiting);
     }
     if (std::chrono::duration<double>(SteadyClock::now() - last_progress).count() >=
         options.progress_interval_s) {
@@ -155,8 +180,10 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
   nlohmann::json recording_section;
   if (recorder) {
     recorder->close("complete", final_step);
-    recording_section = {{"path", recorder->path().string()}, {"messages", recorder->messages()},
-                         {"missed", order->missed()}, {"bytes", recorder->bytes_written()}};
+    recording_section = {{"path", recorder->path().string()},
+                         {"messages", recorder->messages()},
+                         {"missed", order->missed()},
+                         {"bytes", recorder->bytes_written()}};
   }
 
   std::map<std::string, std::uint64_t> digests;
@@ -169,7 +196,8 @@ nlohmann::json run_fused(const scenario::LoadedScenario& loaded, const FusedOpti
                           {"samples", members[p].samples}};
     partials.push_back(members[p].observer.partial());
   }
-  const double sim_s = static_cast<double>(plan.total_steps) * static_cast<double>(plan.base_step_ns) * 1e-9;
+  const double sim_s =
+      static_cast<double>(plan.total_steps) * static_cast<double>(plan.base_step_ns) * 1e-9;
   return {{"status", "ok"},
           {"mode", "fused"},
           {"scenario", loaded.scenario.name()},
