@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "maglev/idl/error.hpp"
+#include "type_facts.hpp"
 
 namespace maglev::idl {
 
@@ -155,43 +156,6 @@ std::string read_enumerator(const EnumType& type, Reader& reader) {
   return type.enumerators[value];
 }
 
-// A lower bound of a value's encoded size (alignment ignored), saturating: it tells whether a
-// sequence count can be genuine before anything is allocated for it.
-std::size_t min_encoded_size(const TypeRef& type) {
-  constexpr std::size_t kCap = std::numeric_limits<std::size_t>::max() / 2;
-  std::size_t size = 0;
-  switch (type.kind) {
-    case TypeKind::kString:
-    case TypeKind::kEnum:
-    case TypeKind::kSequence:
-      size = 4;
-      break;
-    case TypeKind::kStruct:
-      for (const Member& member : type.structure->members) {
-        size = std::min(kCap, size + min_encoded_size(member.type));
-      }
-      break;
-    default:
-      size = primitive_size(type.kind);
-      break;
-  }
-  for (const std::uint32_t dim : type.dims) {
-    size = size > kCap / std::max<std::size_t>(dim, 1) ? kCap : size * dim;
-  }
-  return size;
-}
-
-std::uint32_t read_sequence_count(const TypeRef& sequence, Reader& reader) {
-  const auto count = reader.read<std::uint32_t>("a sequence length");
-  const std::size_t element_size = std::max<std::size_t>(1, min_encoded_size(*sequence.element));
-  if (count > reader.remaining() / element_size) {
-    throw CdrError(reader.position(), "a sequence of " + std::to_string(count) +
-                                          " elements does not fit in the " +
-                                          std::to_string(reader.remaining()) + " bytes left");
-  }
-  return count;
-}
-
 void append_json_string(std::string_view text, std::string& out) {
   out += '"';
   for (const char c : text) {
@@ -225,85 +189,135 @@ void append_json_string(std::string_view text, std::string& out) {
   out += '"';
 }
 
-// Renders a value inside a sequence (JSON-like) into `out`.
-void render(const TypeRef& type, std::size_t dim, Reader& reader, std::string& out) {
-  if (dim < type.dims.size()) {
-    out += '[';
-    for (std::uint32_t i = 0; i < type.dims[dim]; ++i) {
-      if (i != 0) out += ',';
-      render(type, dim + 1, reader, out);
+// One sample's walk: the reader, the facts about its types, and the budget of text that the
+// sequences may render. A sequence count is checked against the bytes left, but elements that
+// take no bytes (empty structs, arrays of them) render as "{}" from nothing: without a budget,
+// sequence<sequence<Empty>> turns 16 KB into 100 MB.
+class Walk {
+ public:
+  Walk(Reader& reader, const detail::TypeFacts& facts, std::size_t sample_size)
+      : reader_(reader),
+        facts_(facts),
+        text_budget_(kTextBudgetFloor + kTextBudgetPerByte * sample_size) {}
+
+  // Appends one value per column of `type` (the flatten order).
+  void emit(const TypeRef& type, std::size_t dim, std::vector<Value>& values) {
+    if (!facts_.has_values(type)) return;  // only empty structs: no columns, no bytes
+    if (dim < type.dims.size()) {
+      for (std::uint32_t i = 0; i < type.dims[dim]; ++i) emit(type, dim + 1, values);
+      return;
     }
-    out += ']';
-    return;
-  }
-  switch (type.kind) {
-    case TypeKind::kString:
-      append_json_string(read_string(reader), out);
-      return;
-    case TypeKind::kEnum:
-      append_json_string(read_enumerator(*type.enumeration, reader), out);
-      return;
-    case TypeKind::kStruct: {
-      out += '{';
-      bool first = true;
-      for (const Member& member : type.structure->members) {
-        if (!first) out += ',';
-        first = false;
-        append_json_string(member.name, out);
-        out += ':';
-        render(member.type, 0, reader, out);
+    switch (type.kind) {
+      case TypeKind::kString:
+        values.emplace_back(read_string(reader_));
+        return;
+      case TypeKind::kEnum:
+        values.emplace_back(read_enumerator(*type.enumeration, reader_));
+        return;
+      case TypeKind::kStruct:
+        for (const Member& member : type.structure->members) emit(member.type, 0, values);
+        return;
+      case TypeKind::kSequence: {
+        std::string text;
+        TypeRef whole = type;
+        whole.dims.clear();
+        render(whole, 0, text);
+        text_budget_ -= std::min(text_budget_, text.size());
+        values.emplace_back(std::move(text));
+        return;
       }
-      out += '}';
-      return;
+      default:
+        values.push_back(read_primitive(type.kind, reader_));
+        return;
     }
-    case TypeKind::kSequence: {
-      const std::uint32_t count = read_sequence_count(type, reader);
+  }
+
+ private:
+  static constexpr std::size_t kTextBudgetFloor = 64 * 1024;
+  static constexpr std::size_t kTextBudgetPerByte = 256;
+
+  // Every loop that appends calls this before each element, so the text never runs more than
+  // one element past the budget.
+  void spend(const std::string& out) const {
+    if (out.size() > text_budget_) {
+      throw CdrError(reader_.position(),
+                     "the sample expands to more than " + std::to_string(text_budget_) +
+                         " characters of sequence text (at most " +
+                         std::to_string(kTextBudgetPerByte) +
+                         " per byte of the sample): a long sequence of elements that take no "
+                         "bytes?");
+    }
+  }
+
+  std::uint32_t read_sequence_count(const TypeRef& sequence) {
+    const auto count = reader_.read<std::uint32_t>("a sequence length");
+    // Elements of no size (empty structs) can be any number: the text budget bounds them.
+    const std::size_t element_size = facts_.min_encoded_size(*sequence.element);
+    if (element_size != 0 && count > reader_.remaining() / element_size) {
+      throw CdrError(reader_.position(), "a sequence of " + std::to_string(count) +
+                                             " elements does not fit in the " +
+                                             std::to_string(reader_.remaining()) + " bytes left");
+    }
+    return count;
+  }
+
+  // Renders a value inside a sequence (JSON-like) into `out`.
+  void render(const TypeRef& type, std::size_t dim, std::string& out) {
+    if (dim < type.dims.size()) {
       out += '[';
-      for (std::uint32_t i = 0; i < count; ++i) {
+      for (std::uint32_t i = 0; i < type.dims[dim]; ++i) {
+        spend(out);
         if (i != 0) out += ',';
-        render(*type.element, 0, reader, out);
+        render(type, dim + 1, out);
       }
       out += ']';
       return;
     }
-    case TypeKind::kChar:
-      append_json_string(std::get<std::string>(read_primitive(type.kind, reader)), out);
-      return;
-    default:
-      out += format_value(read_primitive(type.kind, reader), type.kind);
-      return;
-  }
-}
-
-// Appends one value per column of `type` (the flatten order).
-void emit(const TypeRef& type, std::size_t dim, Reader& reader, std::vector<Value>& values) {
-  if (dim < type.dims.size()) {
-    for (std::uint32_t i = 0; i < type.dims[dim]; ++i) emit(type, dim + 1, reader, values);
-    return;
-  }
-  switch (type.kind) {
-    case TypeKind::kString:
-      values.emplace_back(read_string(reader));
-      return;
-    case TypeKind::kEnum:
-      values.emplace_back(read_enumerator(*type.enumeration, reader));
-      return;
-    case TypeKind::kStruct:
-      for (const Member& member : type.structure->members) emit(member.type, 0, reader, values);
-      return;
-    case TypeKind::kSequence: {
-      std::string text;
-      TypeRef whole = type;
-      whole.dims.clear();
-      render(whole, 0, reader, text);
-      values.emplace_back(std::move(text));
-      return;
+    switch (type.kind) {
+      case TypeKind::kString:
+        append_json_string(read_string(reader_), out);
+        return;
+      case TypeKind::kEnum:
+        append_json_string(read_enumerator(*type.enumeration, reader_), out);
+        return;
+      case TypeKind::kStruct: {
+        out += '{';
+        bool first = true;
+        for (const Member& member : type.structure->members) {
+          spend(out);
+          if (!first) out += ',';
+          first = false;
+          append_json_string(member.name, out);
+          out += ':';
+          render(member.type, 0, out);
+        }
+        out += '}';
+        return;
+      }
+      case TypeKind::kSequence: {
+        const std::uint32_t count = read_sequence_count(type);
+        out += '[';
+        for (std::uint32_t i = 0; i < count; ++i) {
+          spend(out);
+          if (i != 0) out += ',';
+          render(*type.element, 0, out);
+        }
+        out += ']';
+        return;
+      }
+      case TypeKind::kChar:
+        append_json_string(std::get<std::string>(read_primitive(type.kind, reader_)), out);
+        return;
+      default:
+        out += format_value(read_primitive(type.kind, reader_), type.kind);
+        return;
     }
-    default:
-      values.push_back(read_primitive(type.kind, reader));
-      return;
   }
-}
+
+  Reader& reader_;
+  const detail::TypeFacts& facts_;
+  std::size_t text_budget_;  // what the sequences of this sample may still render
+};
 
 template <class Number>
 std::string shortest(Number value) {
@@ -328,7 +342,9 @@ Decoder::Decoder(const TypeLibrary& library, std::string_view type)
     : Decoder(library.struct_type(type)) {}
 
 Decoder::Decoder(std::shared_ptr<const StructType> type)
-    : type_(std::move(type)), columns_(flatten(*type_)) {}
+    : type_(std::move(type)),
+      facts_(std::make_shared<const detail::TypeFacts>(*type_)),
+      columns_(flatten(*type_)) {}
 
 std::vector<Value> Decoder::decode(std::span<const std::uint8_t> cdr_with_encapsulation) const {
   std::vector<Value> values;
@@ -341,9 +357,11 @@ std::size_t Decoder::decode(std::span<const std::uint8_t> cdr_with_encapsulation
   values.clear();
   values.reserve(columns_.size());
   Reader reader(cdr_with_encapsulation);
+  Walk walk(reader, *facts_, cdr_with_encapsulation.size());
   try {
-    for (const Member& member : type_->members) emit(member.type, 0, reader, values);
+    for (const Member& member : type_->members) walk.emit(member.type, 0, values);
   } catch (const CdrError& error) {
+    if (columns_.empty()) throw;
     const std::size_t column = std::min(values.size(), columns_.size() - 1);
     throw CdrError(error.offset(), error.message() + " (" + type_->name + " column '" +
                                        columns_[column].path + "')");

@@ -30,6 +30,11 @@ using detail::TokenKind;
 using ConstValue = std::variant<std::int64_t, double, bool, std::string>;
 
 constexpr std::size_t kMaxIncludeDepth = 64;
+// Deeper nesting (parentheses, unary operators, sequence<, modules, array dimensions, and a type
+// holding types that hold types) is refused: every walk over a type recurses once per level, so
+// a hostile schema of a few kilobytes could otherwise exhaust the stack. Real IDL nests a few
+// levels.
+constexpr std::size_t kMaxNesting = 100;
 
 const std::set<std::string, std::less<>>& keywords() {
   static const std::set<std::string, std::less<>> words = {
@@ -198,6 +203,44 @@ class Parser {
   }
 
  private:
+  // ---- nesting ----
+
+  // One level of syntactic nesting for as long as it lives.
+  class Nested {
+   public:
+    Nested(Parser& parser, const Token& at) : parser_(parser) {
+      if (++parser_.nesting_ > kMaxNesting) fail_nesting(at);
+    }
+    ~Nested() { --parser_.nesting_; }
+    Nested(const Nested&) = delete;
+    Nested& operator=(const Nested&) = delete;
+
+   private:
+    Parser& parser_;
+  };
+
+  [[noreturn]] static void fail_nesting(const Token& at) {
+    fail(at, "nesting deeper than " + std::to_string(kMaxNesting) + " levels");
+  }
+
+  // Levels a walk over values of `type` descends: one per array dimension, sequence and struct.
+  // The parts were checked when they were made, so this recursion is bounded.
+  std::size_t type_depth(const TypeRef& type) const {
+    std::size_t depth = type.dims.size();
+    if (type.kind == TypeKind::kSequence) depth += 1 + type_depth(*type.element);
+    if (type.kind == TypeKind::kStruct) {
+      const auto found = struct_depths_.find(type.structure.get());
+      depth += 1 + (found == struct_depths_.end() ? 0 : found->second);
+    }
+    return depth;
+  }
+
+  std::size_t check_depth(const TypeRef& type, const Token& at) const {
+    const std::size_t depth = type_depth(type);
+    if (depth > kMaxNesting) fail_nesting(at);
+    return depth;
+  }
+
   // ---- tokens ----
 
   void advance() {
@@ -459,6 +502,7 @@ class Parser {
   }
 
   std::string parse_module(const std::vector<Annotation>& annotations) {
+    const Nested nested(*this, current_);
     advance();
     const Token name = expect_identifier("a module name");
     check_annotations(annotations, Annotated::kModule, "module " + name.text);
@@ -524,6 +568,10 @@ class Parser {
       parse_member(*type);
     }
     advance();
+    std::size_t depth = 0;
+    for (const Member& member : type->members) depth = std::max(depth, type_depth(member.type));
+    if (depth + 1 > kMaxNesting) fail_nesting(name);
+    struct_depths_.emplace(type.get(), depth);
     symbol->where = name.location();
     symbol->structure = type;
     library_.structs_.emplace(qualified, type);
@@ -541,6 +589,7 @@ class Parser {
       std::vector<std::uint32_t> dims = parse_array_dims();
       dims.insert(dims.end(), base.dims.begin(), base.dims.end());
       member_type.dims = std::move(dims);
+      check_depth(member_type, name);
       const auto same_name = [&](const Member& m) { return m.name == name.text; };
       if (std::any_of(type.members.begin(), type.members.end(), same_name) ||
           std::any_of(declared.begin(), declared.end(), same_name)) {
@@ -601,6 +650,7 @@ class Parser {
       std::vector<std::uint32_t> dims = parse_array_dims();
       dims.insert(dims.end(), base.dims.begin(), base.dims.end());
       symbol.type.dims = std::move(dims);
+      check_depth(symbol.type, name);
       declare(qualify(name.text), std::move(symbol), name);
       last = name.text;
     } while (accept(","));
@@ -734,6 +784,7 @@ class Parser {
         return type;
       }
       if (word == "sequence") {
+        const Nested nested(*this, start);
         advance();
         expect("<", "after 'sequence'");
         TypeRef type;
@@ -741,6 +792,7 @@ class Parser {
         type.element = std::make_shared<const TypeRef>(parse_type_spec());
         if (accept(",")) type.bound = parse_positive("a sequence bound");
         expect(">", "to close sequence<");
+        check_depth(type, start);
         return type;
       }
       if (word == "wchar" || word == "wstring") fail(start, "wchar and wstring are not supported");
@@ -786,7 +838,9 @@ class Parser {
 
   std::vector<std::uint32_t> parse_array_dims() {
     std::vector<std::uint32_t> dims;
-    while (accept("[")) {
+    while (current_.is_punct("[")) {
+      if (dims.size() == kMaxNesting) fail_nesting(current_);
+      advance();
       dims.push_back(parse_positive("an array size"));
       expect("]", "to close the array size");
     }
@@ -895,6 +949,7 @@ class Parser {
   ConstValue parse_unary(bool allow_shift_right) {
     if (current_.is_punct("-") || current_.is_punct("+") || current_.is_punct("~")) {
       const Token op = current_;
+      const Nested nested(*this, op);
       advance();
       const ConstValue operand = parse_unary(allow_shift_right);
       if (const auto* i = std::get_if<std::int64_t>(&operand)) {
@@ -942,6 +997,7 @@ class Parser {
       }
       case TokenKind::kPunct:
         if (token.is_punct("(")) {
+          const Nested nested(*this, token);
           advance();
           ConstValue value = parse_expression(true);
           expect(")", "to close the parenthesis");
@@ -1002,6 +1058,8 @@ class Parser {
   Token current_;
   Token previous_;
   std::optional<Token> lookahead_;
+  std::size_t nesting_ = 0;
+  std::map<const StructType*, std::size_t> struct_depths_;  // levels below each struct
   std::vector<std::string> scope_;
   std::map<std::string, Symbol, std::less<>> symbols_;
   TypeLibrary library_;

@@ -21,6 +21,10 @@
 
 namespace maglev::idl {
 
+namespace detail {
+class TypeFacts;
+}
+
 // One column's value:
 //  - int64:  int8, short, long, long long
 //  - uint64: octet, uint8, unsigned short/long/long long
@@ -48,8 +52,10 @@ class Decoder {
   // sample is too short, has an unknown encapsulation, a bool that is not 0 or 1, a string
   // without its NUL, an enum value without enumerator, or more than 3 bytes after the last
   // member (up to 3 are accepted as the padding some writers add to reach a multiple of 4;
-  // Fast DDS 2.9 adds none). String and sequence bounds are not enforced, as Fast CDR 1.0 does
-  // not enforce them either.
+  // Fast DDS 2.9 adds none), a sequence count that cannot fit in the bytes left, or sequences
+  // whose text would exceed 64 KiB + 256 characters per byte of the sample (elements that take
+  // no bytes, such as empty structs, could otherwise make a few bytes render as gigabytes).
+  // String and sequence bounds are not enforced, as Fast CDR 1.0 does not enforce them either.
   std::vector<Value> decode(std::span<const std::uint8_t> cdr_with_encapsulation) const;
   // The same into `values` (cleared first, capacity reused); returns the bytes used by the
   // header and the members, i.e. the sample size without trailing padding.
@@ -58,6 +64,7 @@ class Decoder {
 
  private:
   std::shared_ptr<const StructType> type_;
+  std::shared_ptr<const detail::TypeFacts> facts_;
   std::vector<Column> columns_;
 };
 

@@ -14,7 +14,9 @@
 // Rejected with a clear IdlError: @optional, @external, @appendable/@mutable, @value,
 // @bit_bound and unknown annotations (all may change the wire layout or are unknown to
 // Fast DDS 2.9), unions, maps, bitsets, bitmasks, wchar/wstring, long double, fixed, any,
-// interfaces, recursive types, other preprocessor directives.
+// interfaces, recursive types, other preprocessor directives, and nesting deeper than 100
+// levels (parentheses, unary operators, sequence<, modules, array dimensions, or a type that
+// holds types 100 deep: "nesting deeper than 100 levels" at the token that goes too deep).
 
 #include <filesystem>
 #include <functional>
