@@ -10,7 +10,9 @@
 // Exit codes: 0 fine (diff: equal), 1 diff found differences, 2 a bad or damaged file,
 // 4 bad usage.
 #include <fmt/format.h>
+#include <stdlib.h>  // mkdtemp
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +21,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <system_error>
 
 #include "maglev/core/parse_number.hpp"
 #include "maglev/idl/decoder.hpp"
@@ -66,6 +69,7 @@ int info(const std::filesystem::path& file, bool as_json) {
     compressed += chunk.compressed_size;
     uncompressed += chunk.uncompressed_size;
   }
+  const auto base_step_ns = static_cast<std::uint64_t>(recording.base_step_ns());
   const double base_step_s = static_cast<double>(recording.base_step_ns()) * 1e-9;
   std::uint64_t messages = 0;
   json topics = json::array();
@@ -78,25 +82,24 @@ int info(const std::filesystem::path& file, bool as_json) {
                       {"messages", topic.message_count}});
   }
   const std::uint64_t start = scan.message_start_time.value_or(0);
-  const std::uint64_t end = scan.message_end_time.value_or(0);
-  json out = {
-      {"file", file.string()},
-      {"bytes", reader.file_size()},
-      {"complete", reader.has_summary()},
-      {"chunks", scan.chunk_count},
-      {"compression", compression},
-      {"compressed_bytes", compressed},
-      {"uncompressed_bytes", uncompressed},
-      {"messages", scan.message_count},
-      {"first_step",
-       static_cast<std::uint64_t>(std::llround(static_cast<double>(start) * 1e-9 / base_step_s))},
-      {"last_step",
-       static_cast<std::uint64_t>(std::llround(static_cast<double>(end) * 1e-9 / base_step_s))},
-      {"start_time_s", static_cast<double>(start) * 1e-9},
-      {"end_time_s", static_cast<double>(end) * 1e-9},
-      {"duration_s", static_cast<double>(end - start) * 1e-9},
-      {"topics", topics},
-      {"metadata", recording.run()}};
+  const std::uint64_t end = std::max(start, scan.message_end_time.value_or(0));
+  json out = {{"file", file.string()},
+              {"bytes", reader.file_size()},
+              {"complete", reader.has_summary()},
+              {"chunks", scan.chunk_count},
+              {"compression", compression},
+              {"compressed_bytes", compressed},
+              {"uncompressed_bytes", uncompressed},
+              {"messages", scan.message_count},
+              // Steps are whole multiples of the base step (> 0, checked by Recording::open):
+              // integer division, which no log_time can overflow.
+              {"first_step", start / base_step_ns},
+              {"last_step", end / base_step_ns},
+              {"start_time_s", static_cast<double>(start) * 1e-9},
+              {"end_time_s", static_cast<double>(end) * 1e-9},
+              {"duration_s", static_cast<double>(end - start) * 1e-9},
+              {"topics", topics},
+              {"metadata", recording.run()}};
   out["metadata"].erase("scenario");  // the full scenario text is long: `--json` keeps the rest
   if (const auto* end_record = recording.end()) out["end"] = *end_record;
   if (scan.error)
@@ -262,6 +265,29 @@ std::vector<Panel> default_panels(const recording::Recording& recording) {
   return panels;
 }
 
+// A directory made by mkdtemp(3) under the temporary directory ($TMPDIR or /tmp), removed
+// with its contents when this goes out of scope.
+class PrivateTempDir {
+ public:
+  explicit PrivateTempDir(const std::string& prefix) {
+    std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    if (mkdtemp(pattern.data()) == nullptr)
+      throw std::system_error(errno, std::generic_category(),
+                              "cannot create a temporary directory " + pattern);
+    path_ = pattern;
+  }
+  ~PrivateTempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  PrivateTempDir(const PrivateTempDir&) = delete;
+  PrivateTempDir& operator=(const PrivateTempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "\"";
   for (const char c : text)
@@ -291,9 +317,10 @@ int plot(const std::filesystem::path& file, const std::string& png,
     }
     panels.push_back(panel);
   }
-  // One data file per topic: time, then the requested columns.
-  const auto dir = std::filesystem::temp_directory_path() / fmt::format("maglev-plot-{}", getpid());
-  std::filesystem::create_directories(dir);
+  // One data file per topic: time, then the requested columns, in a private directory of its
+  // own (mkdtemp: unique, mode 0700, never an existing path), removed however plot() ends.
+  const PrivateTempDir temp("maglev-plot");
+  const std::filesystem::path& dir = temp.path();
   std::map<std::string, std::vector<std::string>> columns_of_topic;
   for (const auto& panel : panels)
     for (const auto& s : panel.series) {
@@ -337,11 +364,13 @@ int plot(const std::filesystem::path& file, const std::string& png,
     const auto w = x == std::string::npos ? std::nullopt : maglev::parse_int(size->substr(0, x));
     const auto h = x == std::string::npos ? std::nullopt : maglev::parse_int(size->substr(x + 1));
     if (!w || !h || *w < 200 || *h < 150 || *w > 10000 || *h > 20000)
-      throw runtime::UsageError("--size: expected WIDTHxHEIGHT in pixels (e.g. 1000x1200), got '" + *size + "'");
+      throw runtime::UsageError("--size: expected WIDTHxHEIGHT in pixels (e.g. 1000x1200), got '" +
+                                *size + "'");
     width = *w;
     height = *h;
   }
-  script << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'DejaVu Sans,10'\n"
+  script << "set terminal pngcairo noenhanced size " << width << "," << height
+         << " font 'DejaVu Sans,10'\n"
          << "set output " << gnuplot_quote(png) << "\n"
          << "set multiplot layout " << panels.size() << ",1 title "
          << gnuplot_quote(recording.run_value("scenario_name") + " — " + file.filename().string())
@@ -371,7 +400,6 @@ int plot(const std::filesystem::path& file, const std::string& png,
   char buffer[4096];
   while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
   const int status = pclose(pipe);
-  std::filesystem::remove_all(dir);
   if (status != 0) throw std::runtime_error("gnuplot failed: " + output);
   std::fprintf(stderr, "wrote %s (%zu panels)\n", png.c_str(), panels.size());
   return 0;
@@ -418,7 +446,7 @@ int diff(const std::filesystem::path& a, const std::filesystem::path& b,
     for (const auto& problem : report.problems) print("! " + problem + "\n");
     for (const auto& t : report.topics) {
       const std::string verdict =
-          t.equal()        ? std::string("equal")
+          t.equal()      ? std::string("equal")
           : t.first_step ? fmt::format("differ from step {}", *t.first_step)
                          : std::string("compared values equal, but the steps recorded differ");
       print(fmt::format("{}: {} samples compared{}{} — {}\n", t.topic, t.samples_compared,
@@ -438,21 +466,34 @@ int diff(const std::filesystem::path& a, const std::filesystem::path& b,
 int recover(const std::filesystem::path& in, const std::filesystem::path& out) {
   const mcap::RecoveryReport report = mcap::recover(in, out);
   const auto recovered = recording::Recording::open(out);
-  const std::int64_t total = recovered.total_steps();
-  const std::int64_t base = recovered.base_step_ns();
-  const std::int64_t last_step =
-      report.last_log_time ? static_cast<std::int64_t>(*report.last_log_time) / base : -1;
-  // Messages the run would have had, from each topic's period.
+  const auto total = static_cast<std::uint64_t>(recovered.total_steps());
+  const auto base = static_cast<std::uint64_t>(recovered.base_step_ns());
+  // Messages the run would have had, from each topic's period (>= 1, checked by open()).
   std::uint64_t expected = 0;
   for (const auto& topic : recovered.topics())
-    expected += static_cast<std::uint64_t>((total + topic.period_steps - 1) / topic.period_steps);
-  print(fmt::format("recovered {} chunks, {} messages, steps 0..{} of {} into {}\n",
+    expected += (total + topic.period_steps - 1) / topic.period_steps;
+  const std::string last_step =
+      report.last_log_time ? std::to_string(*report.last_log_time / base) : std::string("-");
+  print(fmt::format("recovered {} chunks, {} messages, steps up to {} of {} into {}\n",
                     report.chunks_recovered, report.messages_recovered, last_step, total,
                     out.string()));
   if (report.damage) print(fmt::format("damage: {}\n", report.damage->message));
-  print(fmt::format("lost: {} bytes, {} steps ({}..{}), {} messages of the {} the run would have\n",
-                    report.bytes_discarded, std::max<std::int64_t>(0, total - 1 - last_step),
-                    last_step + 1, total - 1,
+  for (const auto& span : report.lost) {
+    // The samples lost lie strictly between the last step recovered before the span and the
+    // first after it (a step split across a chunk boundary may be partly on either side).
+    const std::string from =
+        span.log_time_before ? std::to_string(*span.log_time_before / base) : std::string("0");
+    const std::string to =
+        span.log_time_after ? std::to_string(*span.log_time_after / base) : std::string("the end");
+    const std::string indexed =
+        span.indexed_messages != 0
+            ? fmt::format(", {} messages by its MessageIndex records", span.indexed_messages)
+            : std::string();
+    print(fmt::format("  skipped bytes {}..{} ({}): steps {} to {}{}; {}\n", span.begin, span.end,
+                      human_bytes(span.end - span.begin), from, to, indexed, span.damage.message));
+  }
+  print(fmt::format("lost: {} bytes in {} span{}, {} messages of the {} the run would have\n",
+                    report.bytes_discarded, report.lost.size(), report.lost.size() == 1 ? "" : "s",
                     expected > report.messages_recovered ? expected - report.messages_recovered : 0,
                     expected));
   return 0;
@@ -491,7 +532,8 @@ int run(int argc, char** argv) {
   }
   if (command == "plot") {
     need(1);
-    return plot(words[1], args.required("out"), args.values("topic"), args.values("field"), args.value("size"));
+    return plot(words[1], args.required("out"), args.values("topic"), args.values("field"),
+                args.value("size"));
   }
   if (command == "summary") {
     need(1);

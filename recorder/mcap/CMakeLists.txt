@@ -13,3 +13,4 @@ maglev_warnings(maglev_mcap)
 
 # Unit tests (tests/unit/mcap); registered here so the library's folder owns its wiring.
 maglev_unit_test(unit_mcap mcap LIBS maglev_mcap)
+target_compile_definitions(unit_mcap PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -141,7 +141,7 @@ void DataSectionWalker::walk(DataVisitor& visitor) {
         break;
       case Opcode::kDataEnd: {
         const std::uint32_t stored = parse_data_end(content, offset);
-        if (stored != 0 && stored != data_crc_)
+        if (data_crc_known_ && stored != 0 && stored != data_crc_)
           fail(offset, "data section CRC mismatch (stored " + hex8(stored) + ", computed " +
                            hex8(data_crc_) + ")");
         progress_.reached_data_end = true;
@@ -214,6 +214,9 @@ std::uint64_t DataSectionWalker::validate_chunk_records(std::uint64_t chunk_offs
                                                         std::span<const std::uint8_t> records,
                                                         const ChunkFields& fields) {
   std::uint64_t message_count = 0;
+  // Channels the chunk declares count only once the whole chunk has checked out: a rejected
+  // chunk's channels are not in any output, so later messages on them must fail.
+  known_in_chunk_ = known_channels_;
   std::uint64_t earliest = std::numeric_limits<std::uint64_t>::max();
   std::uint64_t latest = 0;
   std::size_t position = 0;
@@ -233,7 +236,7 @@ std::uint64_t DataSectionWalker::validate_chunk_records(std::uint64_t chunk_offs
       switch (static_cast<Opcode>(opcode)) {
         case Opcode::kMessage: {
           const MessageView message = parse_message(content, chunk_offset);
-          if (!known_channels_.test(message.channel_id))
+          if (!known_in_chunk_.test(message.channel_id))
             fail(chunk_offset, "Message refers to channel " + std::to_string(message.channel_id) +
                                    ", which has no Channel record before it");
           ++message_count;
@@ -245,7 +248,7 @@ std::uint64_t DataSectionWalker::validate_chunk_records(std::uint64_t chunk_offs
           parse_schema(content, chunk_offset);
           break;
         case Opcode::kChannel:
-          known_channels_.set(parse_channel(content, chunk_offset).id);
+          known_in_chunk_.set(parse_channel(content, chunk_offset).id);
           break;
         default:
           if (opcode < 0x80)
@@ -265,6 +268,7 @@ std::uint64_t DataSectionWalker::validate_chunk_records(std::uint64_t chunk_offs
                            std::to_string(fields.message_end_time) +
                            "] does not match its messages [" + std::to_string(earliest) + ", " +
                            std::to_string(latest) + "]");
+  known_channels_ = known_in_chunk_;
   return message_count;
 }
 
@@ -323,6 +327,104 @@ void DataSectionWalker::check_message_index(std::uint64_t offset, const MessageI
                        std::to_string(message_offset) +
                        ") does not point at such a Message in the preceding chunk");
   }
+}
+
+bool DataSectionWalker::chunk_checks_out(std::uint64_t offset,
+                                         std::span<const std::uint8_t> record) {
+  try {
+    const ChunkFields fields = parse_chunk(record.subspan(kRecordPrefixSize), offset);
+    const auto compression = parse_compression(fields.compression);
+    if (!compression || fields.uncompressed_crc == 0) return false;  // no evidence
+    std::span<const std::uint8_t> records = fields.records;
+    if (*compression != Compression::kNone) {
+      if (!decompressor_
+               .decompress(*compression, fields.records, fields.uncompressed_size, chunk_buffer_)
+               .empty())
+        return false;
+      records = chunk_buffer_.span();
+    } else if (records.size() != fields.uncompressed_size) {
+      return false;
+    }
+    return crc32(records) == fields.uncompressed_crc;
+  } catch (const McapError&) {
+    return false;
+  }
+}
+
+bool DataSectionWalker::leads_to_valid_data(std::uint64_t offset) {
+  // A chain this long of records without a CRC of their own is not evidence enough.
+  constexpr int kMaxChain = 64;
+  const std::uint64_t size = file_.size();
+  for (int step = 0; step < kMaxChain; ++step) {
+    if (size - offset < kRecordPrefixSize || offset > size) return false;
+    const std::uint8_t opcode = file_[offset];
+    if (!is_data_section_opcode(opcode)) return false;
+    const auto length = load_le<std::uint64_t>(file_.data() + offset + 1);
+    if (length > size - offset - kRecordPrefixSize) return false;
+    const auto record = file_.subspan(offset, kRecordPrefixSize + length);
+    const auto content = record.subspan(kRecordPrefixSize);
+    try {
+      switch (static_cast<Opcode>(opcode)) {
+        case Opcode::kChunk:
+          return chunk_checks_out(offset, record);
+        case Opcode::kDataEnd:
+          return length == 4;
+        case Opcode::kMessageIndex:
+          parse_message_index(content, offset);
+          break;
+        case Opcode::kMetadata:
+          parse_metadata(content, offset);
+          break;
+        case Opcode::kAttachment:
+          parse_attachment(content, offset);  // verifies its CRC
+          break;
+        default:  // Schema, Channel, Message, extensions: what a chunk's inside looks like
+          if (step == 0) return false;
+          if (opcode == static_cast<std::uint8_t>(Opcode::kSchema)) parse_schema(content, offset);
+          if (opcode == static_cast<std::uint8_t>(Opcode::kChannel)) parse_channel(content, offset);
+          if (opcode == static_cast<std::uint8_t>(Opcode::kMessage)) parse_message(content, offset);
+          break;
+      }
+    } catch (const McapError&) {
+      return false;
+    }
+    offset += record.size();
+  }
+  return false;
+}
+
+std::optional<std::uint64_t> DataSectionWalker::find_resync_point(std::uint64_t damage_offset) {
+  const std::uint64_t size = file_.size();
+  if (damage_offset >= size) return std::nullopt;
+  // The damaged record's own length, when it is believable, says where the next one starts.
+  if (size - damage_offset >= kRecordPrefixSize) {
+    const auto length = load_le<std::uint64_t>(file_.data() + damage_offset + 1);
+    if (length <= size - damage_offset - kRecordPrefixSize) {
+      const std::uint64_t next = damage_offset + kRecordPrefixSize + length;
+      if (next < size && leads_to_valid_data(next)) return next;
+    }
+  }
+  for (std::uint64_t offset = damage_offset + 1; offset + kRecordPrefixSize <= size; ++offset) {
+    switch (static_cast<Opcode>(file_[offset])) {
+      case Opcode::kChunk:
+      case Opcode::kMessageIndex:
+      case Opcode::kMetadata:
+      case Opcode::kAttachment:
+      case Opcode::kDataEnd:
+        if (leads_to_valid_data(offset)) return offset;
+        break;
+      default:
+        break;
+    }
+  }
+  return std::nullopt;
+}
+
+void DataSectionWalker::resume_at(std::uint64_t offset) {
+  progress_.valid_end = offset;
+  progress_.reached_data_end = false;
+  next_index_offset_ = 0;
+  data_crc_known_ = false;
 }
 
 }  // namespace maglev::mcap::detail

@@ -7,6 +7,7 @@
 
 #include <bitset>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -67,6 +68,16 @@ class DataSectionWalker {
   // record). Throws McapError at the first problem. Call read_header() first.
   void walk(DataVisitor& visitor);
 
+  // After walk() threw at `damage_offset`: the offset of the next record from which the data
+  // section reads on, or nullopt. A candidate must lead, through records that parse, to a Chunk
+  // whose CRC checks out or to a DataEnd; and it must not be a Schema, Channel or Message
+  // record, which are also what the inside of an uncompressed chunk looks like. Looks first
+  // just past the damaged record (when its length field is plausible), then byte by byte.
+  std::optional<std::uint64_t> find_resync_point(std::uint64_t damage_offset);
+  // Goes on at `offset` (from find_resync_point): the next walk() starts there. The data
+  // section CRC, which covers the lost bytes too, is no longer checked.
+  void resume_at(std::uint64_t offset);
+
   const WalkProgress& progress() const noexcept { return progress_; }
   std::span<const std::uint8_t> header_record() const noexcept {
     return file_.subspan(kMagic.size(), progress_.header_end - kMagic.size());
@@ -80,13 +91,17 @@ class DataSectionWalker {
                                        const ChunkFields& fields);
   void deliver_chunk_records(std::span<const std::uint8_t> records, DataVisitor& visitor);
   void check_message_index(std::uint64_t offset, const MessageIndexFields& index);
+  bool leads_to_valid_data(std::uint64_t offset);
+  bool chunk_checks_out(std::uint64_t offset, std::span<const std::uint8_t> record);
 
   std::span<const std::uint8_t> file_;
   WalkProgress progress_;
   std::uint32_t data_crc_ = 0;  // CRC of file_[0, progress_.valid_end)
+  bool data_crc_known_ = true;  // false once a resynchronisation skipped bytes
   Decompressor decompressor_;
   ByteBuffer chunk_buffer_;
   std::bitset<65536> known_channels_;
+  std::bitset<65536> known_in_chunk_;  // known_channels_ plus those of the chunk being checked
   // The chunk that MessageIndex records at `next_index_offset_` belong to.
   std::span<const std::uint8_t> indexed_records_;
   std::uint64_t next_index_offset_ = 0;

@@ -1,6 +1,7 @@
 #include "maglev/mcap/recovery.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <stdexcept>
 #include <system_error>
 
@@ -41,6 +42,10 @@ class RecoveringVisitor final : public detail::DataVisitor {
   }
   void on_message(const MessageView& message, const RecordRef& record) override {
     count_message(message);
+    if (awaiting_after_ != nullptr) {
+      awaiting_after_->log_time_after = message.log_time;
+      awaiting_after_ = nullptr;
+    }
     if (record.in_chunk) {
       auto& entries = chunk_entries_[message.channel_id];
       if (entries.empty()) chunk_channels_.push_back(message.channel_id);
@@ -50,6 +55,7 @@ class RecoveringVisitor final : public detail::DataVisitor {
     }
   }
   void on_chunk_begin(const ChunkEvent& chunk) override {
+    counting_lost_index_ = nullptr;
     current_.message_start_time = chunk.fields->message_start_time;
     current_.message_end_time = chunk.fields->message_end_time;
     current_.chunk_start_offset = offset_;
@@ -75,8 +81,15 @@ class RecoveringVisitor final : public detail::DataVisitor {
     write(indexes_.span());
     summary_.chunk_indexes.push_back(current_);
   }
+  void on_message_index(std::uint16_t /*channel_id*/, const RecordRef& record) override {
+    // The old indexes are dropped; those of a damaged chunk still say how much it held.
+    constexpr std::size_t kEntriesStart = detail::kRecordPrefixSize + 2 + 4;
+    if (counting_lost_index_ != nullptr && record.bytes.size() >= kEntriesStart)
+      counting_lost_index_->indexed_messages += (record.bytes.size() - kEntriesStart) / 16;
+  }
   void on_metadata(const std::string& name, const KeyValueMap& /*values*/,
                    const RecordRef& record) override {
+    counting_lost_index_ = nullptr;
     summary_.metadata_indexes.push_back(MetadataIndex{offset_, record.bytes.size(), name});
     write(record.bytes);
   }
@@ -105,6 +118,14 @@ class RecoveringVisitor final : public detail::DataVisitor {
     detail::append_data_end_and_summary(tail, offset_, data_crc_, summary_);
     out_.write(tail.span());
     return offset_ + tail.size();
+  }
+
+  // A span was skipped: the MessageIndex records that come next belong to its damaged chunk,
+  // and the next message recovered bounds it.
+  void skipped(LostSpan& span) {
+    span.log_time_before = last_log_time();
+    counting_lost_index_ = &span;
+    awaiting_after_ = &span;
   }
 
   std::uint64_t chunks() const noexcept { return summary_.chunk_indexes.size(); }
@@ -137,7 +158,15 @@ class RecoveringVisitor final : public detail::DataVisitor {
   std::map<std::uint16_t, std::vector<MessageIndexEntry>> chunk_entries_;
   std::vector<std::uint16_t> chunk_channels_;
   ByteBuffer indexes_;
+  LostSpan* counting_lost_index_ = nullptr;
+  LostSpan* awaiting_after_ = nullptr;
 };
+
+bool is_data_end_record(std::span<const std::uint8_t> bytes, std::uint64_t offset) {
+  return offset < bytes.size() && bytes.size() - offset >= detail::kDataEndRecordSize &&
+         bytes[offset] == static_cast<std::uint8_t>(Opcode::kDataEnd) &&
+         detail::load_le<std::uint64_t>(bytes.data() + offset + 1) == 4;
+}
 
 }  // namespace
 
@@ -155,19 +184,39 @@ RecoveryReport recover(const std::filesystem::path& in, const std::filesystem::p
   visitor.write(bytes.first(walker.progress().header_end));  // magic + Header, verbatim
 
   RecoveryReport report;
-  try {
-    walker.walk(visitor);
-  } catch (const McapError& error) {
-    report.damage = ScanError{error.offset(), error.what()};
+  std::deque<LostSpan> lost;  // the visitor points at its elements: they must not move
+  while (true) {
+    try {
+      walker.walk(visitor);
+      report.input_had_data_end = walker.progress().reached_data_end;
+      break;
+    } catch (const McapError& error) {
+      if (!report.damage) report.damage = ScanError{error.offset(), error.what()};
+      if (is_data_end_record(bytes, error.offset())) {
+        // A data-section CRC mismatch: every record before it was copied (each chunk checked
+        // out on its own); only the summary after it is left behind, and it is rebuilt.
+        report.input_had_data_end = true;
+        break;
+      }
+      const std::optional<std::uint64_t> next = walker.find_resync_point(error.offset());
+      lost.push_back(LostSpan{error.offset(),
+                              next.value_or(bytes.size()),
+                              ScanError{error.offset(), error.what()},
+                              0,
+                              {},
+                              {}});
+      visitor.skipped(lost.back());
+      report.bytes_discarded += lost.back().end - lost.back().begin;
+      if (!next) break;
+      walker.resume_at(*next);
+    }
   }
-  const detail::WalkProgress& progress = walker.progress();
-  report.input_had_data_end = progress.reached_data_end;
-  report.bytes_discarded = progress.reached_data_end ? 0 : bytes.size() - progress.valid_end;
   report.chunks_recovered = visitor.chunks();
   report.messages_recovered = visitor.messages();
   report.last_log_time = visitor.last_log_time();
   report.output_size = visitor.finish();
   output.close();
+  report.lost.assign(lost.begin(), lost.end());
   return report;
 }
 

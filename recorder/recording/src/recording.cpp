@@ -1,5 +1,8 @@
 #include "maglev/recording/recording.hpp"
 
+#include <limits>
+
+#include "maglev/core/parse_number.hpp"
 #include "maglev/idl/compare.hpp"
 #include "maglev/idl/type_library.hpp"
 #include "maglev/recording/recording_writer.hpp"
@@ -7,6 +10,25 @@
 #include "maglev/runtime/signal_codec.hpp"
 
 namespace maglev::recording {
+
+namespace {
+
+// A metadata value as an integer in [minimum, maximum], or RecordingError naming where it is.
+template <class Integer>
+Integer metadata_integer(const std::map<std::string, std::string>& values, const std::string& key,
+                         Integer minimum, Integer maximum, const std::string& where) {
+  const auto found = values.find(key);
+  if (found == values.end()) throw RecordingError(where + ": no field " + key);
+  const std::optional<Integer> value = parse_integer<Integer>(found->second);
+  if (!value || *value < minimum || *value > maximum) {
+    throw RecordingError(where + " field " + key + ": expected an integer in [" +
+                         std::to_string(minimum) + ", " + std::to_string(maximum) + "], got '" +
+                         found->second + "'");
+  }
+  return *value;
+}
+
+}  // namespace
 
 Recording::Recording(std::filesystem::path path, mcap::Reader reader)
     : path_(std::move(path)), reader_(std::move(reader)) {}
@@ -37,8 +59,10 @@ Recording Recording::open(const std::filesystem::path& path) {
     }
     if (const auto p = channel.metadata.find("producer"); p != channel.metadata.end())
       topic.producer = p->second;
-    if (const auto p = channel.metadata.find("period_steps"); p != channel.metadata.end())
-      topic.period_steps = static_cast<std::uint32_t>(std::stoul(p->second));
+    if (channel.metadata.contains("period_steps"))
+      topic.period_steps = metadata_integer<std::uint32_t>(
+          channel.metadata, "period_steps", 1, std::numeric_limits<std::uint32_t>::max(),
+          path.string() + ": channel " + std::to_string(id) + " '" + channel.topic + "' metadata");
     topic.message_count = counts[id];
     recording.topics_.push_back(std::move(topic));
   }
@@ -47,6 +71,16 @@ Recording Recording::open(const std::filesystem::path& path) {
   else
     throw RecordingError(path.string() + ": not a maglev recording (no '" +
                          std::string(kRunMetadata) + "' metadata record)");
+  // Everything downstream divides by the base step and by periods, and multiplies steps by the
+  // base step into int64 nanoseconds: refuse values no run could have written.
+  const std::string where = path.string() + ": metadata '" + std::string(kRunMetadata) + "'";
+  constexpr auto kMaxInt64 = std::numeric_limits<std::int64_t>::max();
+  recording.base_step_ns_ =
+      metadata_integer<std::int64_t>(recording.run_, "base_step_ns", 1, kMaxInt64, where);
+  recording.total_steps_ = metadata_integer<std::int64_t>(
+      recording.run_, "total_steps", 0, kMaxInt64 / recording.base_step_ns_, where);
+  recording.run_id_ = metadata_integer<std::uint32_t>(
+      recording.run_, "run_id", 0, std::numeric_limits<std::uint32_t>::max(), where);
   return recording;
 }
 
@@ -68,16 +102,6 @@ const RecordedTopic* Recording::topic_of_channel(std::uint16_t channel_id) const
 std::string Recording::run_value(const std::string& key) const {
   const auto found = run_.find(key);
   return found == run_.end() ? std::string() : found->second;
-}
-
-std::int64_t Recording::base_step_ns() const {
-  return std::stoll(run_value("base_step_ns"));
-}
-std::int64_t Recording::total_steps() const {
-  return std::stoll(run_value("total_steps"));
-}
-std::uint32_t Recording::run_id() const {
-  return static_cast<std::uint32_t>(std::stoul(run_value("run_id")));
 }
 
 const std::map<std::string, std::string>* Recording::end() const {

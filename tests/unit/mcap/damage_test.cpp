@@ -230,28 +230,128 @@ TEST_F(Damage, BitFlipInsideAChunkIsACrcMismatchAtTheChunk) {
     EXPECT_EQ(report.valid_data_end, layout[k].start);
     EXPECT_TRUE(report.has_summary);  // the footer and summary themselves are fine
 
+    // Recovery goes on past the damaged chunk (its length field is intact) and keeps every
+    // other chunk. Chunk 0 holds the Channel records: without it no later message has a
+    // channel, so nothing after it is kept either.
     const RecoveryReport recovery = recover(flipped, recovered);
-    EXPECT_EQ(recovery.chunks_recovered, k);
-    EXPECT_EQ(recovery.messages_recovered, intact);
     ASSERT_TRUE(recovery.damage);
     EXPECT_EQ(recovery.damage->offset, layout[k].start);
     EXPECT_NE(recovery.damage->message.find("chunk CRC mismatch"), std::string::npos);
-    EXPECT_EQ(recovery.bytes_discarded, bytes.size() - layout[k].start);
-    if (intact != 0) {
-      ASSERT_TRUE(recovery.last_log_time);
-      EXPECT_EQ(*recovery.last_log_time, written.messages[intact - 1].log_time);
-    } else {
-      EXPECT_FALSE(recovery.last_log_time);
-    }
+    EXPECT_TRUE(recovery.input_had_data_end);
     const Reader fixed = Reader::open(recovered);
     EXPECT_TRUE(fixed.has_summary());
-    EXPECT_EQ(read_all(fixed), first(written.messages, intact));
-    EXPECT_EQ(fixed.chunk_indexes().size(), k);
     EXPECT_EQ(recovery.output_size, fixed.file_size());
-    if (k > 0) {
-      EXPECT_EQ(fixed.channels().size(), 3u);  // the channels live in chunk 0
+    if (k == 0) {
+      EXPECT_EQ(recovery.messages_recovered, 0u);
+      continue;
     }
+    ASSERT_EQ(recovery.lost.size(), 1u);
+    const LostSpan& lost = recovery.lost[0];
+    EXPECT_EQ(lost.begin, layout[k].start);
+    EXPECT_EQ(lost.end, layout[k].end);
+    EXPECT_EQ(recovery.bytes_discarded, layout[k].end - layout[k].start);
+    const std::size_t in_chunk = layout[k].messages_through - intact;
+    EXPECT_EQ(lost.indexed_messages, in_chunk);  // from the damaged chunk's MessageIndex records
+    std::vector<ExpectedMessage> kept = first(written.messages, intact);
+    kept.insert(kept.end(),
+                written.messages.begin() + static_cast<std::ptrdiff_t>(layout[k].messages_through),
+                written.messages.end());
+    EXPECT_EQ(recovery.chunks_recovered, layout.size() - 1);
+    EXPECT_EQ(recovery.messages_recovered, kept.size());
+    EXPECT_EQ(read_all(fixed), kept);
+    EXPECT_EQ(fixed.chunk_indexes().size(), layout.size() - 1);
+    ASSERT_TRUE(lost.log_time_before);
+    EXPECT_EQ(*lost.log_time_before, written.messages[intact - 1].log_time);
+    if (layout[k].messages_through < written.messages.size()) {
+      ASSERT_TRUE(lost.log_time_after);
+      EXPECT_EQ(*lost.log_time_after, written.messages[layout[k].messages_through].log_time);
+    }
+    EXPECT_EQ(fixed.channels().size(), 3u);  // the channels live in chunk 0
+    // The recovered file is clean: recovering it again changes nothing.
+    const auto again = path("again.mcap");
+    const RecoveryReport second = recover(recovered, again);
+    EXPECT_FALSE(second.damage);
+    EXPECT_EQ(read_bytes(again), read_bytes(recovered));
   }
+}
+
+// Found by fuzz_mcap: chunk 0 (which declares the channels) is rejected after its records were
+// parsed (its time range is wrong; that field has no CRC). Its channels must not count: the
+// later chunks' messages have no Channel record in the output, so they are not recovered, and
+// the recovered file reads without error.
+TEST_F(Damage, ChannelsOfARejectedChunkDoNotCount) {
+  const auto file = path("whole.mcap");
+  const auto broken = path("broken.mcap");
+  const auto recovered = path("recovered.mcap");
+  write_small_recording(file, small_chunks(Compression::kNone), 40);
+  const auto layout = chunk_layout(file);
+  auto bytes = read_bytes(file);
+  bytes[layout[0].start + 9] ^= 0x01;  // message_start_time, the first field
+  write_bytes(broken, bytes);
+  const RecoveryReport recovery = recover(broken, recovered);
+  ASSERT_TRUE(recovery.damage);
+  EXPECT_NE(recovery.damage->message.find("chunk time range"), std::string::npos);
+  EXPECT_EQ(recovery.messages_recovered, 0u);
+  const Reader fixed = Reader::open(recovered);
+  EXPECT_NO_THROW(read_all(fixed));
+  // The fuzzer's own input, which has the same shape.
+  const auto crash = std::filesystem::path(MAGLEV_SOURCE_DIR) /
+                     "tests/fuzz/corpus/mcap/crash-stale-channel-of-a-rejected-chunk.mcap";
+  const RecoveryReport again = recover(crash, path("crash-recovered.mcap"));
+  EXPECT_NO_THROW(read_all(Reader::open(path("crash-recovered.mcap"))));
+  EXPECT_EQ(read_all(Reader::open(path("crash-recovered.mcap"))).size(), again.messages_recovered);
+}
+
+// Issue 12 row 4 with compressed chunks: a flip in chunk 2 of 8 costs chunk 2 only.
+TEST_F(Damage, RecoveryResynchronisesPastADamagedCompressedChunk) {
+  for (const Compression compression : {Compression::kLz4, Compression::kZstd}) {
+    SCOPED_TRACE(std::string(compression_name(compression)));
+    const auto file = path("whole.mcap");
+    const auto flipped = path("flipped.mcap");
+    const auto recovered = path("recovered.mcap");
+    WriterOptions options = small_chunks(compression);
+    options.chunk_size_bytes = 600;
+    const SmallRecording written = write_small_recording(file, options, 80);
+    const auto layout = chunk_layout(file);
+    ASSERT_GE(layout.size(), 6u);
+    auto bytes = read_bytes(file);
+    bytes[(layout[2].start + layout[2].end) / 2] ^= 0x08;
+    write_bytes(flipped, bytes);
+    const RecoveryReport recovery = recover(flipped, recovered);
+    EXPECT_EQ(recovery.chunks_recovered, layout.size() - 1);
+    EXPECT_EQ(recovery.messages_recovered,
+              written.messages.size() - (layout[2].messages_through - layout[1].messages_through));
+    ASSERT_EQ(recovery.lost.size(), 1u);
+    EXPECT_EQ(recovery.lost[0].begin, layout[2].start);
+    EXPECT_EQ(recovery.lost[0].end, layout[2].end);
+    EXPECT_EQ(read_all(Reader::open(recovered)).size(), recovery.messages_recovered);
+  }
+}
+
+// The length field of the damaged chunk itself is broken: recovery finds the next chunk by
+// searching byte by byte, and never mistakes the damaged chunk's inner records for top-level
+// ones (an uncompressed chunk's records look exactly like them).
+TEST_F(Damage, RecoverySearchesForTheNextChunkWhenTheLengthIsBroken) {
+  const auto file = path("whole.mcap");
+  const auto broken = path("broken.mcap");
+  const auto recovered = path("recovered.mcap");
+  const SmallRecording written = write_small_recording(file, small_chunks(Compression::kNone), 60);
+  const auto layout = chunk_layout(file);
+  ASSERT_GE(layout.size(), 5u);
+  auto bytes = read_bytes(file);
+  bytes[layout[2].start + 1 + 6] ^= 0x01;  // the length grows by 2^48: past the end
+  bytes[layout[2].start + 40] ^= 0x20;     // and a flip inside its records
+  write_bytes(broken, bytes);
+  const RecoveryReport recovery = recover(broken, recovered);
+  ASSERT_EQ(recovery.lost.size(), 1u);
+  EXPECT_EQ(recovery.lost[0].begin, layout[2].start);
+  EXPECT_GT(recovery.lost[0].end, layout[2].start);
+  EXPECT_LE(recovery.lost[0].end, layout[3].start);
+  std::vector<ExpectedMessage> kept = first(written.messages, layout[1].messages_through);
+  kept.insert(kept.end(),
+              written.messages.begin() + static_cast<std::ptrdiff_t>(layout[2].messages_through),
+              written.messages.end());
+  EXPECT_EQ(read_all(Reader::open(recovered)), kept);
 }
 
 TEST_F(Damage, CompressedChunkDamageIsReportedAtTheChunk) {

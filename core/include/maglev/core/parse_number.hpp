@@ -20,12 +20,18 @@ inline std::optional<double> parse_finite_double(std::string_view text) {
   return value;
 }
 
-inline std::optional<int> parse_int(std::string_view text) {
-  int value = 0;
+// Decimal, optional leading '-' for signed types, no '+', no spaces, no overflow.
+template <class Integer>
+std::optional<Integer> parse_integer(std::string_view text) {
+  Integer value = 0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (ec != std::errc() || ptr != end) return std::nullopt;
   return value;
+}
+
+inline std::optional<int> parse_int(std::string_view text) {
+  return parse_integer<int>(text);
 }
 
 // A command-line option's value, or Error("option --x: expected …, got '…'").

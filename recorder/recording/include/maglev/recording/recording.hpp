@@ -1,7 +1,9 @@
 #pragma once
 // A recording opened for reading: its topics (type, schema, producer, period, message count),
 // the run's metadata, and its messages in file order. Bad files raise mcap::McapError with the
-// byte offset and what was expected.
+// byte offset and what was expected; metadata that no run could have written (a base step or
+// a period of 0, a step count that overflows the simulated time) raises RecordingError naming
+// the record and the field, before anything divides by it.
 
 #include <cstdint>
 #include <filesystem>
@@ -43,10 +45,10 @@ class Recording {
   const RecordedTopic* topic_of_channel(std::uint16_t channel_id) const;
   // The "maglev" metadata record (scenario, seed, run_id, base_step_ns, total_steps, …).
   const std::map<std::string, std::string>& run() const { return run_; }
-  std::string run_value(const std::string& key) const;  // "" when absent
-  std::int64_t base_step_ns() const;
-  std::int64_t total_steps() const;
-  std::uint32_t run_id() const;
+  std::string run_value(const std::string& key) const;         // "" when absent
+  std::int64_t base_step_ns() const { return base_step_ns_; }  // > 0
+  std::int64_t total_steps() const { return total_steps_; }    // >= 0
+  std::uint32_t run_id() const { return run_id_; }
   // The "maglev.end" record, absent when the recorder never closed the file (a crash).
   const std::map<std::string, std::string>* end() const;
 
@@ -60,6 +62,9 @@ class Recording {
   mcap::Reader reader_;
   std::vector<RecordedTopic> topics_;
   std::map<std::string, std::string> run_;
+  std::int64_t base_step_ns_ = 1;
+  std::int64_t total_steps_ = 0;
+  std::uint32_t run_id_ = 0;
 };
 
 // Every recorded type must be defined exactly as in this build's IDL; otherwise a
