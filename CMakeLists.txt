@@ -13,6 +13,20 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(MAGLEV_WERROR "Treat warnings in the project's own code as errors" ON)
+# libFuzzer targets (tests/fuzz): configure a separate build directory with clang (scripts/fuzz
+# does: build-fuzz/). Everything is compiled with AddressSanitizer, UndefinedBehaviorSanitizer
+# and libFuzzer's coverage instrumentation; only the fuzzers and what they link are built.
+option(MAGLEV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(MAGLEV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAGLEV_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -gline-tables-only")
+  # -Wno-unknown-warning-option: some targets switch off GCC-only warnings.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
@@ -100,3 +114,6 @@ add_subdirectory(services/hbridge)
 add_subdirectory(services/maggy_controller)
 add_subdirectory(services/rig)
 add_subdirectory(tools/rig_emulator)
+if(MAGLEV_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

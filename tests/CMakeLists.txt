@@ -44,3 +44,12 @@ maglev_integration_test(integration_reproduction integration/reproduction_test.c
 # Isolated launches, transport profiles, several hosts (network namespaces the test makes).
 maglev_integration_test(integration_deployment integration/deployment_test.cpp)
 target_sources(integration_deployment PRIVATE integration/test_hosts.cpp)
+
+# Hostile inputs (issue 12): the generated fuzz seeds, and the tools run on crafted recordings.
+add_executable(maglev-fuzz-corpus ${CMAKE_SOURCE_DIR}/tests/fuzz/make_corpus.cpp)
+target_include_directories(maglev-fuzz-corpus PRIVATE ${CMAKE_SOURCE_DIR}/tests/fuzz)
+target_link_libraries(maglev-fuzz-corpus PRIVATE maglev_mcap maglev_idl_dynamic maglev_rig)
+maglev_warnings(maglev-fuzz-corpus)
+maglev_integration_test(integration_hostile_files integration/hostile_files_test.cpp)
+target_include_directories(integration_hostile_files PRIVATE ${CMAKE_SOURCE_DIR}/tests/fuzz)
+target_link_libraries(integration_hostile_files PRIVATE maglev_mcap)
