@@ -159,6 +159,21 @@ std::string Decompressor::decompress(Compression compression, std::span<const st
   }
   if (uncompressed_size > kMaxUncompressedChunk)
     return "implausible uncompressed_size " + std::to_string(uncompressed_size);
+  // Found by fuzz_mcap: a chunk of a few bytes claiming gigabytes got them allocated before
+  // anything was decompressed. No LZ4 frame expands more than 255 times, no zstd block more
+  // than 128 KiB from 4 bytes; and a zstd frame that states its size must state this one.
+  const std::uint64_t max_ratio = compression == Compression::kLz4 ? 256 : 32768;
+  if (uncompressed_size > input.size() * max_ratio + 4096)
+    return "uncompressed_size " + std::to_string(uncompressed_size) + " is more than " +
+           std::string(compression_name(compression)) + " can make of " +
+           std::to_string(input.size()) + " bytes";
+  if (compression == Compression::kZstd) {
+    const unsigned long long frame_size = ZSTD_getFrameContentSize(input.data(), input.size());
+    if (frame_size == ZSTD_CONTENTSIZE_ERROR) return "not a zstd frame";
+    if (frame_size != ZSTD_CONTENTSIZE_UNKNOWN && frame_size != uncompressed_size)
+      return "zstd frame holds " + std::to_string(frame_size) + " bytes, chunk says " +
+             std::to_string(uncompressed_size);
+  }
   try {
     out.reserve(static_cast<std::size_t>(uncompressed_size) + 1);  // +1: never a null buffer
   } catch (const std::bad_alloc&) {

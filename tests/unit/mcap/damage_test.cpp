@@ -302,6 +302,34 @@ TEST_F(Damage, ChannelsOfARejectedChunkDoNotCount) {
   EXPECT_EQ(read_all(Reader::open(path("crash-recovered.mcap"))).size(), again.messages_recovered);
 }
 
+// Found by fuzz_mcap: a compressed chunk whose uncompressed_size claims 3.5 GB had them
+// allocated before a byte was decompressed. Now a claim no codec can make of the chunk's bytes
+// is an error at once.
+TEST_F(Damage, AChunkClaimingMoreThanItsCodecCanMakeIsRefusedBeforeAllocating) {
+  for (const Compression compression : {Compression::kLz4, Compression::kZstd}) {
+    SCOPED_TRACE(std::string(compression_name(compression)));
+    const auto file = path("whole.mcap");
+    const auto claimed = path("claimed.mcap");
+    write_small_recording(file, small_chunks(compression), 20);
+    const auto layout = chunk_layout(file);
+    auto bytes = read_bytes(file);
+    // Chunk fields: message_start_time, message_end_time, uncompressed_size (bytes 16..23).
+    const std::uint64_t huge = 3'500'000'000ull;
+    std::memcpy(bytes.data() + layout[1].start + 9 + 16, &huge, 8);
+    write_bytes(claimed, bytes);
+    const PartialRead partial = read_until_error(Reader::open(claimed));
+    ASSERT_TRUE(partial.error);
+    EXPECT_EQ(partial.error->offset(), layout[1].start);
+    EXPECT_NE(std::string(partial.error->what()).find("is more than"), std::string::npos)
+        << partial.error->what();
+  }
+  const auto crash = std::filesystem::path(MAGLEV_SOURCE_DIR) /
+                     "tests/fuzz/corpus/mcap/oom-chunk-claims-3.5-GB.mcap";
+  const RecoveryReport recovery = recover(crash, path("crash-recovered.mcap"));
+  EXPECT_EQ(read_all(Reader::open(path("crash-recovered.mcap"))).size(),
+            recovery.messages_recovered);
+}
+
 // Issue 12 row 4 with compressed chunks: a flip in chunk 2 of 8 costs chunk 2 only.
 TEST_F(Damage, RecoveryResynchronisesPastADamagedCompressedChunk) {
   for (const Compression compression : {Compression::kLz4, Compression::kZstd}) {
