@@ -332,7 +332,7 @@ int plot(const std::filesystem::path& file, const std::string& png,
       column_index;  // topic -> field -> gnuplot column
   for (const auto& [topic_name, columns] : columns_of_topic) {
     const auto& topic = recording.topic(topic_name);
-    const auto library = idl::TypeLibrary::parse(topic.schema_text, topic.type_name);
+    const auto library = idl::TypeLibrary::parse(topic.schema_text, recording::schema_label(topic));
     const idl::Decoder decoder(library, topic.type_name);
     std::vector<std::size_t> picks;
     for (const auto& field : columns) {

@@ -42,7 +42,9 @@ class HostileFiles : public ::testing::Test {
 TEST_F(HostileFiles, DeeplyNestedSchemaIsANestingErrorInEveryTool) {
   const auto file = dir_.path("deep.mcap");
   fuzz::write_crafted(file, fuzz::deep_schema_recording());
-  const std::string expected = "nesting deeper than 100 levels";
+  const std::string expected =
+      "schema of topic crafted/deep (maglev::bogie::GapMeasurement):2:116: nesting deeper than "
+      "100 levels";
   expect_refused(run_command({bin("maglev-rec"), "export", file.string(), "--topic", "crafted/deep",
                               "--csv", dir_.path("deep.csv").string()},
                              seconds(60)),

@@ -485,7 +485,12 @@ TEST_F(BadFiles, RecoverSalvagesWhatIsValid) {
     const auto j = nlohmann::json::parse(info.out);
     EXPECT_TRUE(j["complete"].get<bool>());
     EXPECT_GT(j["messages"].get<int>(), 0);
-    EXPECT_LT(j["messages"].get<int>(), 28600);
+    // Recovery goes on past the damage (issue 12 row 4): the flip costs at most its chunk,
+    // nothing when it falls in a MessageIndex record, which recovery rebuilds anyway.
+    EXPECT_LE(j["messages"].get<int>(), 28600);
+    if (file == truncated_) {
+      EXPECT_LT(j["messages"].get<int>(), 28600);
+    }
     // The salvaged part equals the original where both have samples.
     const auto d = run_command(
         {bin("maglev-rec"), "diff", out.string(), recorded_run().recording.string(), "--json"},

@@ -45,7 +45,7 @@ DecodedTopic decoder_for(const RecordedTopic& topic) {
   DecodedTopic out;
   out.topic = &topic;
   out.library = std::make_unique<idl::TypeLibrary>(
-      idl::TypeLibrary::parse(topic.schema_text, "schema of " + topic.type_name));
+      idl::TypeLibrary::parse(topic.schema_text, schema_label(topic)));
   out.decoder = std::make_unique<idl::Decoder>(*out.library, topic.type_name);
   return out;
 }

@@ -124,8 +124,7 @@ void check_types_match_build(const Recording& recording) {
     if (codec == nullptr)
       throw RecordingError("topic " + topic.topic + ": type " + topic.type_name +
                            " does not exist in this build");
-    const auto recorded =
-        idl::TypeLibrary::parse(topic.schema_text, "recorded schema of " + topic.type_name);
+    const auto recorded = idl::TypeLibrary::parse(topic.schema_text, schema_label(topic));
     const auto built = idl::TypeLibrary::parse(runtime::self_contained_idl(codec->idl_file()),
                                                std::string(codec->idl_file()));
     std::string difference;
@@ -133,6 +132,10 @@ void check_types_match_build(const Recording& recording) {
       throw RecordingError("topic " + topic.topic + ": the recording's type " + topic.type_name +
                            " differs from this build's: " + difference);
   }
+}
+
+std::string schema_label(const RecordedTopic& topic) {
+  return "schema of topic " + topic.topic + " (" + topic.type_name + ")";
 }
 
 std::uint64_t step_of(const Recording& recording, const mcap::MessageView& message) {

@@ -71,6 +71,10 @@ class Recording {
 // RecordingError names the type and the difference.
 void check_types_match_build(const Recording& recording);
 
+// How errors name a topic's recorded IDL: "schema of topic bogie/truth
+// (maglev::bogie::PlantState)".
+std::string schema_label(const RecordedTopic& topic);
+
 // The step of a recorded sample (from its log_time and the recording's base step).
 std::uint64_t step_of(const Recording& recording, const mcap::MessageView& message);
 
