@@ -125,7 +125,8 @@ void DataSectionWalker::walk(DataVisitor& visitor) {
       }
       case Opcode::kMessage: {
         const MessageView message = parse_message(content, offset);
-        if (!known_channels_.test(message.channel_id))
+        if (!known_channels_.test(message.channel_id) &&
+            !fallback_channels_.test(message.channel_id))
           fail(offset, "Message refers to channel " + std::to_string(message.channel_id) +
                            ", which has no Channel record before it");
         visitor.on_message(message, ref);
@@ -236,7 +237,8 @@ std::uint64_t DataSectionWalker::validate_chunk_records(std::uint64_t chunk_offs
       switch (static_cast<Opcode>(opcode)) {
         case Opcode::kMessage: {
           const MessageView message = parse_message(content, chunk_offset);
-          if (!known_in_chunk_.test(message.channel_id))
+          if (!known_in_chunk_.test(message.channel_id) &&
+              !fallback_channels_.test(message.channel_id))
             fail(chunk_offset, "Message refers to channel " + std::to_string(message.channel_id) +
                                    ", which has no Channel record before it");
           ++message_count;

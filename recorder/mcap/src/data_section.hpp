@@ -77,6 +77,9 @@ class DataSectionWalker {
   // Goes on at `offset` (from find_resync_point): the next walk() starts there. The data
   // section CRC, which covers the lost bytes too, is no longer checked.
   void resume_at(std::uint64_t offset);
+  // Channels known from elsewhere (recovery: the damaged file's summary, when it checks out):
+  // a message on one of them is valid even when its Channel record was in a lost chunk.
+  void also_know_channels(const std::bitset<65536>& channels) { fallback_channels_ = channels; }
 
   const WalkProgress& progress() const noexcept { return progress_; }
   std::span<const std::uint8_t> header_record() const noexcept {
@@ -101,7 +104,8 @@ class DataSectionWalker {
   Decompressor decompressor_;
   ByteBuffer chunk_buffer_;
   std::bitset<65536> known_channels_;
-  std::bitset<65536> known_in_chunk_;  // known_channels_ plus those of the chunk being checked
+  std::bitset<65536> known_in_chunk_;
+  std::bitset<65536> fallback_channels_;  // known_channels_ plus those of the chunk being checked
   // The chunk that MessageIndex records at `next_index_offset_` belong to.
   std::span<const std::uint8_t> indexed_records_;
   std::uint64_t next_index_offset_ = 0;

@@ -1,7 +1,9 @@
 #include "maglev/mcap/recovery.hpp"
 
 #include <algorithm>
+#include <bitset>
 #include <deque>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 
@@ -25,6 +27,13 @@ namespace {
 class RecoveringVisitor final : public detail::DataVisitor {
  public:
   explicit RecoveringVisitor(detail::OutputFile& out) : out_(out) {}
+
+  // Schema and Channel records from the input's summary, for the chunks whose own were lost.
+  void keep_in_reserve(std::map<std::uint16_t, SchemaInfo> schemas,
+                       std::map<std::uint16_t, ChannelInfo> channels) {
+    reserve_schemas_ = std::move(schemas);
+    reserve_channels_ = std::move(channels);
+  }
 
   void write(std::span<const std::uint8_t> bytes) {
     out_.write(bytes);
@@ -51,11 +60,13 @@ class RecoveringVisitor final : public detail::DataVisitor {
       if (entries.empty()) chunk_channels_.push_back(message.channel_id);
       entries.push_back({message.log_time, record.offset});
     } else {
+      if (!channels_.contains(message.channel_id)) declare_from_reserve(message.channel_id);
       write(record.bytes);
     }
   }
   void on_chunk_begin(const ChunkEvent& chunk) override {
     counting_lost_index_ = nullptr;
+    declare_missing_channels(chunk.records);
     current_.message_start_time = chunk.fields->message_start_time;
     current_.message_end_time = chunk.fields->message_end_time;
     current_.chunk_start_offset = offset_;
@@ -120,6 +131,41 @@ class RecoveringVisitor final : public detail::DataVisitor {
     return offset_ + tail.size();
   }
 
+  // Messages of this chunk on channels whose Channel record was in a lost chunk get one (and
+  // its Schema) from the summary, written before the chunk, so the output is valid.
+  void declare_missing_channels(std::span<const std::uint8_t> records) {
+    std::set<std::uint16_t> declared_here;
+    for (std::size_t position = 0; position + detail::kRecordPrefixSize <= records.size();) {
+      const std::uint8_t opcode = records[position];
+      const auto length =
+          static_cast<std::size_t>(detail::load_le<std::uint64_t>(records.data() + position + 1));
+      const auto content = records.subspan(position + detail::kRecordPrefixSize, length);
+      if (opcode == static_cast<std::uint8_t>(Opcode::kChannel) && content.size() >= 2) {
+        declared_here.insert(detail::load_le<std::uint16_t>(content.data()));
+      } else if (opcode == static_cast<std::uint8_t>(Opcode::kMessage) && content.size() >= 2) {
+        const auto id = detail::load_le<std::uint16_t>(content.data());
+        if (!channels_.contains(id) && !declared_here.contains(id)) declare_from_reserve(id);
+      }
+      position += detail::kRecordPrefixSize + length;
+    }
+  }
+
+  void declare_from_reserve(std::uint16_t channel_id) {
+    const auto channel = reserve_channels_.find(channel_id);
+    if (channel == reserve_channels_.end()) return;  // the walker vouched: cannot happen
+    ByteBuffer records;
+    const std::uint16_t schema_id = channel->second.schema_id;
+    if (schema_id != 0 && !schemas_.contains(schema_id)) {
+      if (const auto schema = reserve_schemas_.find(schema_id); schema != reserve_schemas_.end()) {
+        detail::append_schema(records, schema->second);
+        schemas_.insert_or_assign(schema_id, schema->second);
+      }
+    }
+    detail::append_channel(records, channel->second);
+    channels_.insert_or_assign(channel_id, channel->second);
+    write(records.span());
+  }
+
   // A span was skipped: the MessageIndex records that come next belong to its damaged chunk,
   // and the next message recovered bounds it.
   void skipped(LostSpan& span) {
@@ -158,6 +204,8 @@ class RecoveringVisitor final : public detail::DataVisitor {
   std::map<std::uint16_t, std::vector<MessageIndexEntry>> chunk_entries_;
   std::vector<std::uint16_t> chunk_channels_;
   ByteBuffer indexes_;
+  std::map<std::uint16_t, SchemaInfo> reserve_schemas_;
+  std::map<std::uint16_t, ChannelInfo> reserve_channels_;
   LostSpan* counting_lost_index_ = nullptr;
   LostSpan* awaiting_after_ = nullptr;
 };
@@ -182,6 +230,19 @@ RecoveryReport recover(const std::filesystem::path& in, const std::filesystem::p
   detail::OutputFile output(out);
   RecoveringVisitor visitor(output);
   visitor.write(bytes.first(walker.progress().header_end));  // magic + Header, verbatim
+  // The summary, when its CRC checks out, still names every channel: the chunk that declared
+  // them (the first, in our recordings) may be the damaged one.
+  try {
+    const Reader summary = Reader::open(in);
+    if (summary.has_summary()) {
+      std::bitset<65536> ids;
+      for (const auto& [id, channel] : summary.channels()) ids.set(id);
+      walker.also_know_channels(ids);
+      visitor.keep_in_reserve(summary.schemas(), summary.channels());
+    }
+  } catch (const McapError&) {
+    // no usable summary: only the channels that survive in the data section count
+  }
 
   RecoveryReport report;
   std::deque<LostSpan> lost;  // the visitor points at its elements: they must not move

@@ -231,8 +231,7 @@ TEST_F(Damage, BitFlipInsideAChunkIsACrcMismatchAtTheChunk) {
     EXPECT_TRUE(report.has_summary);  // the footer and summary themselves are fine
 
     // Recovery goes on past the damaged chunk (its length field is intact) and keeps every
-    // other chunk. Chunk 0 holds the Channel records: without it no later message has a
-    // channel, so nothing after it is kept either.
+    // other chunk. Chunk 0 holds the Channel records: the summary (intact here) gives them back.
     const RecoveryReport recovery = recover(flipped, recovered);
     ASSERT_TRUE(recovery.damage);
     EXPECT_EQ(recovery.damage->offset, layout[k].start);
@@ -241,10 +240,6 @@ TEST_F(Damage, BitFlipInsideAChunkIsACrcMismatchAtTheChunk) {
     const Reader fixed = Reader::open(recovered);
     EXPECT_TRUE(fixed.has_summary());
     EXPECT_EQ(recovery.output_size, fixed.file_size());
-    if (k == 0) {
-      EXPECT_EQ(recovery.messages_recovered, 0u);
-      continue;
-    }
     ASSERT_EQ(recovery.lost.size(), 1u);
     const LostSpan& lost = recovery.lost[0];
     EXPECT_EQ(lost.begin, layout[k].start);
@@ -260,8 +255,12 @@ TEST_F(Damage, BitFlipInsideAChunkIsACrcMismatchAtTheChunk) {
     EXPECT_EQ(recovery.messages_recovered, kept.size());
     EXPECT_EQ(read_all(fixed), kept);
     EXPECT_EQ(fixed.chunk_indexes().size(), layout.size() - 1);
-    ASSERT_TRUE(lost.log_time_before);
-    EXPECT_EQ(*lost.log_time_before, written.messages[intact - 1].log_time);
+    if (intact != 0) {
+      ASSERT_TRUE(lost.log_time_before);
+      EXPECT_EQ(*lost.log_time_before, written.messages[intact - 1].log_time);
+    } else {
+      EXPECT_FALSE(lost.log_time_before);
+    }
     if (layout[k].messages_through < written.messages.size()) {
       ASSERT_TRUE(lost.log_time_after);
       EXPECT_EQ(*lost.log_time_after, written.messages[layout[k].messages_through].log_time);
@@ -276,29 +275,37 @@ TEST_F(Damage, BitFlipInsideAChunkIsACrcMismatchAtTheChunk) {
 }
 
 // Found by fuzz_mcap: chunk 0 (which declares the channels) is rejected after its records were
-// parsed (its time range is wrong; that field has no CRC). Its channels must not count: the
-// later chunks' messages have no Channel record in the output, so they are not recovered, and
-// the recovered file reads without error.
-TEST_F(Damage, ChannelsOfARejectedChunkDoNotCount) {
+// parsed (its time range is wrong; that field has no CRC). Its channels must not count: without
+// a usable summary the later chunks' messages have no Channel record, so they are not recovered
+// and the recovered file reads without error. With the summary, its Channel and Schema records
+// are written before the first chunk that needs them, and every other chunk is kept.
+TEST_F(Damage, ChannelsOfARejectedChunkDoNotCountButTheSummaryGivesThemBack) {
   const auto file = path("whole.mcap");
   const auto broken = path("broken.mcap");
   const auto recovered = path("recovered.mcap");
-  write_small_recording(file, small_chunks(Compression::kNone), 40);
+  const SmallRecording written = write_small_recording(file, small_chunks(Compression::kNone), 40);
   const auto layout = chunk_layout(file);
   auto bytes = read_bytes(file);
   bytes[layout[0].start + 9] ^= 0x01;  // message_start_time, the first field
   write_bytes(broken, bytes);
-  const RecoveryReport recovery = recover(broken, recovered);
+  RecoveryReport recovery = recover(broken, recovered);
   ASSERT_TRUE(recovery.damage);
   EXPECT_NE(recovery.damage->message.find("chunk time range"), std::string::npos);
+  const std::vector<ExpectedMessage> after_chunk_0(
+      written.messages.begin() + static_cast<std::ptrdiff_t>(layout[0].messages_through),
+      written.messages.end());
+  EXPECT_EQ(read_all(Reader::open(recovered)), after_chunk_0);
+  EXPECT_EQ(Reader::open(recovered).channels(), Reader::open(file).channels());
+
+  bytes.resize(bytes.size() - 8);  // no closing magic: no summary to fall back on
+  write_bytes(broken, bytes);
+  recovery = recover(broken, recovered);
   EXPECT_EQ(recovery.messages_recovered, 0u);
-  const Reader fixed = Reader::open(recovered);
-  EXPECT_NO_THROW(read_all(fixed));
+  EXPECT_NO_THROW(read_all(Reader::open(recovered)));
   // The fuzzer's own input, which has the same shape.
   const auto crash = std::filesystem::path(MAGLEV_SOURCE_DIR) /
                      "tests/fuzz/corpus/mcap/crash-stale-channel-of-a-rejected-chunk.mcap";
   const RecoveryReport again = recover(crash, path("crash-recovered.mcap"));
-  EXPECT_NO_THROW(read_all(Reader::open(path("crash-recovered.mcap"))));
   EXPECT_EQ(read_all(Reader::open(path("crash-recovered.mcap"))).size(), again.messages_recovered);
 }
 
