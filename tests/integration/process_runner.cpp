@@ -115,8 +115,13 @@ std::vector<int> find_processes(const std::vector<std::string>& needles) {
   for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
     const std::string name = entry.path().filename();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(entry.path() / "cmdline");
-    const std::string cmdline((std::istreambuf_iterator<char>(in)), {});
+    std::string cmdline;
+    try {
+      std::ifstream in(entry.path() / "cmdline");
+      cmdline.assign(std::istreambuf_iterator<char>(in), {});
+    } catch (const std::exception&) {
+      continue;  // the process exited while we read it (libstdc++ throws on ESRCH)
+    }
     std::vector<std::string> words;
     std::stringstream split(cmdline);
     for (std::string word; std::getline(split, word, '\0');) words.push_back(word);

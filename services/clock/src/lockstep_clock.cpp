@@ -61,7 +61,10 @@ class Clock final : public DataReaderListener {
       participant_of_reader_[record.reader] = name;
     }
   }
-  ~Clock() override { dds_.reset(); }
+  ~Clock() override {
+    if (aborted_) grant_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    dds_.reset();
+  }
 
   int run(nlohmann::json& result);
 
@@ -163,9 +166,11 @@ class Clock final : public DataReaderListener {
     }
   }
 
+  // Everyone should hear why before the clock goes (the destructor waits for that).
   void abort_locked(const std::string& reason, nlohmann::json& result) {
     spdlog::error("run aborted: {}", reason);
     publish_grant_locked(granted_, false, true, reason);
+    aborted_ = true;
     result["status"] = "failed";
     result["message"] = reason;
   }
@@ -266,6 +271,7 @@ class Clock final : public DataReaderListener {
   std::condition_variable changed_;
   bool running_ = false;
   std::int64_t granted_ = -1;
+  bool aborted_ = false;
   SteadyClock::time_point last_grant_sent_{};
   bool last_grant_complete_ = false;
   bool last_grant_abort_ = false;

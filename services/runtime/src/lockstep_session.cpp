@@ -61,11 +61,15 @@ LockstepSession::LockstepSession(DdsContext& dds, SessionOptions options, Lockst
       StatusMask::data_available() << StatusMask::liveliness_changed());
 }
 
+// The clock's writer went away. Its last grant (an abort, the end) may still be on its way
+// through another thread: the verdict waits a moment (heartbeat_locked).
 void LockstepSession::on_clock_lost(const std::string& how) {
   const std::lock_guard lock(mutex_);
-  if (run_complete_ || ended_locked()) return;
-  clock_lost_ = true;
-  fail_locked("lost the clock: " + how);
+  if (run_complete_ || ended_locked() || clock_gone_) return;
+  clock_gone_ = true;
+  clock_gone_how_ = how;
+  clock_gone_at_ = Clock::now();
+  changed_.notify_all();
 }
 
 void LockstepSession::heartbeat_locked() {
@@ -75,8 +79,12 @@ void LockstepSession::heartbeat_locked() {
       spdlog::error("{}: could not publish its status", options_.name);
     last_status_sent_ = now;
   }
-  if (clock_heard_ && !run_complete_ && !ended_locked() &&
-      now - last_grant_heard_ > std::chrono::duration<double>(options_.liveliness_timeout_s)) {
+  if (run_complete_ || ended_locked()) return;
+  if (clock_gone_ && now - clock_gone_at_ > std::chrono::milliseconds(200)) {
+    clock_lost_ = true;
+    fail_locked("lost the clock: " + clock_gone_how_);
+  } else if (clock_heard_ && now - last_grant_heard_ >
+                                 std::chrono::duration<double>(options_.liveliness_timeout_s)) {
     clock_lost_ = true;
     fail_locked("lost the clock: nothing from it for " +
                 std::to_string(static_cast<int>(options_.liveliness_timeout_s * 1000)) + " ms");

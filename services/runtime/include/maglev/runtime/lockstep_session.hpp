@@ -124,6 +124,9 @@ class LockstepSession {
   std::chrono::steady_clock::time_point last_status_sent_;
   bool clock_heard_ = false;
   bool clock_lost_ = false;
+  bool clock_gone_ = false;  // its DDS writer went away (the verdict comes a moment later)
+  std::string clock_gone_how_;
+  std::chrono::steady_clock::time_point clock_gone_at_;
   std::chrono::steady_clock::time_point last_grant_heard_;
   std::unique_ptr<GrantListener> grant_listener_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
