@@ -11,8 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "maglev/maggy/maggy_parameters.hpp"
-#include "maglev/maggy_controller/design.hpp"
 #include "maglev/scenario/scenario.hpp"
 #include "maglev/security/access_policy.hpp"
 #include "process_runner.hpp"
@@ -40,20 +38,7 @@ inline scenario::LoadedScenario bogie_damped() {
 
 // scenarios/maggy_rig.pbtxt with its controller's design file made here (the plan builds the
 // controller, which reads it): a 1 kHz V2 design, as the README's first rig run.
-inline scenario::LoadedScenario maggy_rig(const maglev::testing::TempDir& temp) {
-  const auto design_path = temp.path("maggy_rig.design.json");
-  if (!std::filesystem::exists(design_path)) {
-    maggy_controller::DesignOptions options;
-    options.sample_rate_hz = 1000.0;
-    maggy_controller::save_design(
-        maggy_controller::design_controller(maggy::maggy_v2_parameters(), {}, options),
-        design_path.string());
-  }
-  std::string text = read_text(scenario_file("maggy_rig"));
-  const std::string shipped = "\"out/maggy_rig.design.json\"";
-  text.replace(text.find(shipped), shipped.size(), "\"" + design_path.string() + "\"");
-  return scenario::parse_scenario(text, scenario_file("maggy_rig").string());
-}
+scenario::LoadedScenario maggy_rig(const maglev::testing::TempDir& temp);
 
 // Fast DDS 2.9.1's matching of a permission's topic pattern (fnmatch, FNM_NOESCAPE).
 inline bool matches(const std::vector<std::string>& patterns, const std::string& topic) {
