@@ -89,7 +89,10 @@ std::string governance_xml(const AccessPolicy& policy, const GovernanceOptions& 
       "      <topic_access_rules>\n",
       all_domains(6), to_string(options.rtps_protection));
   for (const auto& rule : policy.topic_rules) {
-    const char* protection = rule.protection == DataProtection::kEncrypt ? "ENCRYPT" : "NONE";
+    const bool encrypted = rule.protection == DataProtection::kEncrypt;
+    const std::string_view data = encrypted ? "ENCRYPT" : "NONE";
+    const std::string_view metadata =
+        encrypted ? to_string(options.encrypted_topic_metadata) : "NONE";
     out += fmt::format(
         "        <topic_rule>\n"
         "          <topic_expression>{}</topic_expression>\n"
@@ -100,7 +103,7 @@ std::string governance_xml(const AccessPolicy& policy, const GovernanceOptions& 
         "          <metadata_protection_kind>{}</metadata_protection_kind>\n"
         "          <data_protection_kind>{}</data_protection_kind>\n"
         "        </topic_rule>\n",
-        xml_text(rule.topic_expression), protection, protection);
+        xml_text(rule.topic_expression), metadata, data);
   }
   out +=
       "      </topic_access_rules>\n"

@@ -17,6 +17,9 @@ std::string_view to_string(ProtectionKind kind);  // "NONE", "SIGN", "ENCRYPT"
 struct GovernanceOptions {
   // Whole-message protection on top of the per-topic one (docs/benchmarks.md: its cost).
   ProtectionKind rtps_protection = ProtectionKind::kNone;
+  // The submessage (metadata) protection of the encrypted topics, whose data are encrypted
+  // in any case (docs/benchmarks.md: what each costs).
+  ProtectionKind encrypted_topic_metadata = ProtectionKind::kEncrypt;
 };
 
 // Every domain (0..232: a run's domain can be overridden on the command line); unauthenticated
