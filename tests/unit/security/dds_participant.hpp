@@ -1,9 +1,9 @@
 #pragma once
 // A Fast DDS 2.9.1 participant for the security tests and maglev-bench-security, made as the
-// runtime will make it: the
-// shipped QoS profiles, the run's partition on its publisher and subscriber, the dds.sec.*
-// properties of a checked identity (or none: an unsecured participant) — and confined to this
-// machine: shared memory plus UDP on 127.0.0.1 only, discovery by unicast to 127.0.0.1.
+// runtime will make it: the shipped QoS profiles, the run's partition on its publisher and
+// subscriber, the dds.sec.* properties of a checked identity (or none: an unsecured
+// participant) — and confined to this machine: shared memory plus UDP on 127.0.0.1 only,
+// discovery by unicast to 127.0.0.1.
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>

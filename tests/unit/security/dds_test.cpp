@@ -2,6 +2,8 @@
 // governance and permissions allow is delivered, what they do not is refused by Fast DDS.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <openssl/pem.h>
+#include <openssl/pkcs7.h>
 
 #include <array>
 #include <cstdio>
@@ -9,6 +11,7 @@
 
 #include "dds_participant.hpp"
 #include "maglev/security/access_policy.hpp"
+#include "maglev/security/documents.hpp"
 #include "maglev/security/init.hpp"
 #include "maglev/security/layout.hpp"
 #include "maglev/security/security_error.hpp"
@@ -67,6 +70,35 @@ std::vector<double> deliver(dds::DataWriter* writer, dds::DataReader* reader, do
       },
       kMatchTimeout);
   return received;
+}
+
+// `content` signed by the lab CA in `lab` as init signs the documents (S/MIME, detached,
+// text): for documents init would never write.
+std::string sign_with_lab_ca(const fs::path& lab, const std::string& content) {
+  using Bio = std::unique_ptr<BIO, decltype(&BIO_free_all)>;
+  const auto read_bio = [](const fs::path& file) {
+    const std::string text = test::read_text(file);
+    Bio bio(BIO_new(BIO_s_mem()), &BIO_free_all);
+    BIO_write(bio.get(), text.data(), static_cast<int>(text.size()));
+    return bio;
+  };
+  const SecurityLayout layout{lab};
+  const std::unique_ptr<X509, decltype(&X509_free)> ca(
+      PEM_read_bio_X509(read_bio(layout.ca_certificate()).get(), nullptr, nullptr, nullptr),
+      &X509_free);
+  const std::unique_ptr<EVP_PKEY, decltype(&EVP_PKEY_free)> key(
+      PEM_read_bio_PrivateKey(read_bio(layout.ca_key()).get(), nullptr, nullptr, nullptr),
+      &EVP_PKEY_free);
+  const int flags = PKCS7_DETACHED | PKCS7_TEXT | PKCS7_STREAM;
+  Bio data(BIO_new_mem_buf(content.data(), static_cast<int>(content.size())), &BIO_free_all);
+  const std::unique_ptr<PKCS7, decltype(&PKCS7_free)> p7(
+      PKCS7_sign(ca.get(), key.get(), nullptr, data.get(), flags), &PKCS7_free);
+  Bio out(BIO_new(BIO_s_mem()), &BIO_free_all);
+  if (!ca || !key || !p7 || SMIME_write_PKCS7(out.get(), p7.get(), data.get(), flags) != 1)
+    throw std::runtime_error("cannot sign with the lab CA");
+  BUF_MEM* buffer = nullptr;
+  BIO_get_mem_ptr(out.get(), &buffer);
+  return std::string(buffer->data, buffer->length);
 }
 
 std::string session_partition() {
@@ -337,6 +369,29 @@ TEST_F(SecuredDds, FastDdsItselfRefusesTamperedOrMismatchedFiles) {
   TestParticipant tampered(domain_, next_id(), "controller", controller, partition_);
   EXPECT_FALSE(tampered.created());
   EXPECT_THROW(check_security_files(copy, "controller"), SecurityError);
+}
+
+TEST_F(SecuredDds, FastDdsComparesTheSubjectInRfc2253Order) {
+  // Fast DDS 2.9.1 matches a grant against the certificate subject printed in RFC 2253 —
+  // CN=…,OU=…,O=… for a certificate made O, OU, CN — part by part, in order, spaces trimmed.
+  const maglev::testing::TempDir temp;
+  const fs::path copy = temp.path("lab");
+  fs::copy(lab(), copy, fs::copy_options::recursive);
+  const SecurityLayout layout{copy};
+  const AccessPolicy policy = access_policy(test::bogie_damped().plan);
+  const SecurityFiles controller = check_security_files(copy, "controller");
+  const auto created_with_subject = [&](const std::string& subject) {
+    test::write_text(layout.permissions_p7s("controller"),
+                     sign_with_lab_ca(copy, permissions_xml(policy.identity("controller"), subject,
+                                                            controller.permissions_validity)));
+    TestParticipant participant(domain_, next_id(), "controller", controller, partition_);
+    return participant.created();
+  };
+  EXPECT_TRUE(created_with_subject("CN=controller,OU=bogie_damped,O=maglev"));
+  EXPECT_TRUE(created_with_subject("CN=controller, OU=bogie_damped, O=maglev"));
+  EXPECT_FALSE(created_with_subject("CN=controller,O=maglev,OU=bogie_damped"));
+  EXPECT_FALSE(created_with_subject("O=maglev,OU=bogie_damped,CN=controller"));
+  EXPECT_FALSE(created_with_subject("CN=plant,OU=bogie_damped,O=maglev"));
 }
 
 TEST(SecuredRigDds, TheBridgeTakesCommandsOnlyFromTheController) {
