@@ -156,7 +156,7 @@ std::optional<SecurityFiles> identity(const std::string& lab, const std::string&
 }
 
 int run_echo(int domain, const std::string& lab, int seconds) {
-  test::TestParticipant participant(domain, 1, "pong", identity(lab, "pong"), kPartition);
+  test::TestParticipant participant(domain, "pong", identity(lab, "pong"), kPartition, 1);
   if (!participant.created()) return 1;
   Echo echo;
   echo.writer = participant.writer(kPongTopic, sample_type());
@@ -186,7 +186,7 @@ Result run_ping(int domain, const std::string& lab, std::size_t pings) {
   std::thread drain_err([&] { bench::drain(echo.stderr_fd()); });
   Result result;
   {
-    test::TestParticipant participant(domain, 0, "ping", identity(lab, "ping"), kPartition);
+    test::TestParticipant participant(domain, "ping", identity(lab, "ping"), kPartition, 0);
     if (!participant.created()) throw std::runtime_error("cannot create the ping participant");
     dds::DataWriter* writer = participant.writer(kPingTopic, sample_type());
     Pinger pinger(std::max<std::size_t>(10, pings / 20), pings);

@@ -9,7 +9,6 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -28,6 +27,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -66,16 +66,44 @@ inline bool wait_until(const std::function<bool()>& done, std::chrono::milliseco
   return true;
 }
 
+// The participant ids of this process on one host: unicast discovery reaches ids < kPeerIds
+// only, and Fast DDS numbers participants per process across domains. The lowest free id is
+// handed out and given back when its participant is deleted — except the id of a participant
+// Fast DDS refused to create, which 2.9.1 keeps taken.
+class ParticipantIds {
+ public:
+  static constexpr std::uint32_t kPeerIds = 32;
+  static int acquire() {
+    const std::lock_guard lock(mutex());
+    for (int id = 0; id < static_cast<int>(kPeerIds); ++id)
+      if (taken().insert(id).second) return id;
+    throw std::logic_error("more live participants than ParticipantIds::kPeerIds");
+  }
+  static void release(int id) {
+    const std::lock_guard lock(mutex());
+    taken().erase(id);
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::set<int>& taken() {
+    static std::set<int> ids;
+    return ids;
+  }
+};
+
 class TestParticipant {
  public:
-  static constexpr std::uint32_t kPeerIds = 64;
-
   // Unsecured when `files` is empty; created() is false when Fast DDS refuses to create it.
-  // The participant id, given explicitly (next_participant_id()): unicast discovery on one
-  // host reaches ids < kPeerIds only, Fast DDS numbers participants per process across
-  // domains, and the id of a participant it refused to create stays taken.
-  TestParticipant(int domain, int id, const std::string& name,
-                  const std::optional<SecurityFiles>& files, const std::string& partition) {
+  // The participant id from ParticipantIds, or `id` when given (processes sharing a domain
+  // must each give their own).
+  TestParticipant(int domain, const std::string& name, const std::optional<SecurityFiles>& files,
+                  const std::string& partition, std::optional<int> id = std::nullopt)
+      : id_(id.value_or(-1)) {
+    if (!id) id_ = ParticipantIds::acquire();
     load_project_qos();
     auto* factory = dds::DomainParticipantFactory::get_instance();
     dds::DomainParticipantQos qos;
@@ -83,11 +111,11 @@ class TestParticipant {
         ReturnCode::RETCODE_OK)
       throw std::runtime_error("no participant profile");
     qos.name(name);
-    qos.wire_protocol().participant_id = id;
+    qos.wire_protocol().participant_id = id_;
     qos.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList = {"127.0.0.1"};
-    udp->maxInitialPeersRange = kPeerIds;
+    udp->maxInitialPeersRange = ParticipantIds::kPeerIds;
     qos.transport().user_transports.push_back(
         std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     qos.transport().user_transports.push_back(udp);
@@ -100,6 +128,7 @@ class TestParticipant {
         qos.properties().properties().emplace_back(key, value);
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), qos);
     if (participant_ == nullptr) return;
+    pooled_ = !id;
     dds::PublisherQos publisher_qos = participant_->get_default_publisher_qos();
     dds::SubscriberQos subscriber_qos = participant_->get_default_subscriber_qos();
     if (!partition.empty()) {
@@ -115,6 +144,7 @@ class TestParticipant {
     if (participant_ == nullptr) return;
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    if (pooled_) ParticipantIds::release(id_);
   }
   TestParticipant(const TestParticipant&) = delete;
   TestParticipant& operator=(const TestParticipant&) = delete;
@@ -155,20 +185,13 @@ class TestParticipant {
     return created;
   }
 
+  int id_;
+  bool pooled_ = false;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, dds::Topic*> topics_;
 };
-
-// A participant id never used before in this process (see TestParticipant).
-inline int next_participant_id() {
-  static std::atomic<int> next{0};
-  const int id = next++;
-  if (id >= static_cast<int>(TestParticipant::kPeerIds))
-    throw std::logic_error("more participants than TestParticipant::kPeerIds");
-  return id;
-}
 
 inline int matched(dds::DataWriter* writer) {
   dds::PublicationMatchedStatus status;

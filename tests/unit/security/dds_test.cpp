@@ -122,14 +122,13 @@ class SecuredDds : public ::testing::Test {
   std::unique_ptr<TestParticipant> secured(const std::string& name,
                                            const std::string& partition = "") {
     auto participant = std::make_unique<TestParticipant>(
-        domain_, next_id(), name, files(name), partition.empty() ? partition_ : partition);
+        domain_, name, files(name), partition.empty() ? partition_ : partition);
     EXPECT_TRUE(participant->created()) << name;
     return participant;
   }
   std::unique_ptr<TestParticipant> unsecured(const std::string& name) {
-    return std::make_unique<TestParticipant>(domain_, next_id(), name, std::nullopt, partition_);
+    return std::make_unique<TestParticipant>(domain_, name, std::nullopt, partition_);
   }
-  static int next_id() { return test::next_participant_id(); }
 
   static inline std::unique_ptr<maglev::testing::TempDir> temp_;
   static inline int next_offset_ = 60;
@@ -251,7 +250,7 @@ TEST_F(SecuredDds, AParticipantOfAnotherLabNeverMatches) {
   init_security(other.path("lab"), test::bogie_damped().plan, options);
   auto controller = secured("controller");
   auto amplifier = secured("amplifier");
-  TestParticipant stranger(domain_, next_id(), "controller",
+  TestParticipant stranger(domain_, "controller",
                            check_security_files(other.path("lab"), "controller"), partition_);
   ASSERT_TRUE(stranger.created());
   dds::DataWriter* writer = controller->writer("bogie/coil_command", command_type());
@@ -337,7 +336,7 @@ TEST_F(SecuredDds, OnlyTheRunPartitionsAreAllowed) {
   auto in_run = secured("controller", "maglev-run-42");
   EXPECT_NE(in_run->writer("bogie/coil_command", command_type()), nullptr);
   // An allow rule covers only the partitions it names: the default partition is not among them.
-  TestParticipant default_partition(domain_, next_id(), "controller", files("controller"), "");
+  TestParticipant default_partition(domain_, "controller", files("controller"), "");
   ASSERT_TRUE(default_partition.created());
   EXPECT_EQ(default_partition.writer("bogie/coil_command", command_type()), nullptr);
   auto elsewhere = secured("controller", "bench-2");
@@ -354,19 +353,19 @@ TEST_F(SecuredDds, FastDdsItselfRefusesTamperedOrMismatchedFiles) {
   {
     SecurityFiles foreign = controller;  // the plant's permissions for the controller's identity
     foreign.permissions = fs::absolute(layout.permissions_p7s("plant"));
-    TestParticipant participant(domain_, next_id(), "controller", foreign, partition_);
+    TestParticipant participant(domain_, "controller", foreign, partition_);
     EXPECT_FALSE(participant.created());
   }
   {
     SecurityFiles swapped = controller;  // another identity's key
     swapped.private_key = fs::absolute(layout.private_key("plant"));
-    TestParticipant participant(domain_, next_id(), "controller", swapped, partition_);
+    TestParticipant participant(domain_, "controller", swapped, partition_);
     EXPECT_FALSE(participant.created());
   }
   std::string governance = test::read_text(layout.governance_p7s());
   governance[governance.find("<allow_unauthenticated_participants>false") + 37] = 't';
   test::write_text(layout.governance_p7s(), governance);
-  TestParticipant tampered(domain_, next_id(), "controller", controller, partition_);
+  TestParticipant tampered(domain_, "controller", controller, partition_);
   EXPECT_FALSE(tampered.created());
   EXPECT_THROW(check_security_files(copy, "controller"), SecurityError);
 }
@@ -384,7 +383,7 @@ TEST_F(SecuredDds, FastDdsComparesTheSubjectInRfc2253Order) {
     test::write_text(layout.permissions_p7s("controller"),
                      sign_with_lab_ca(copy, permissions_xml(policy.identity("controller"), subject,
                                                             controller.permissions_validity)));
-    TestParticipant participant(domain_, next_id(), "controller", controller, partition_);
+    TestParticipant participant(domain_, "controller", controller, partition_);
     return participant.created();
   };
   EXPECT_TRUE(created_with_subject("CN=controller,OU=bogie_damped,O=maglev"));
@@ -403,9 +402,8 @@ TEST(SecuredRigDds, TheBridgeTakesCommandsOnlyFromTheController) {
   const int domain = maglev::testing::test_domain(80);
   const std::string partition = session_partition();
   const auto identity = [&](const std::string& name) {
-    return std::make_unique<TestParticipant>(domain, test::next_participant_id(), name,
-                                             check_security_files(temp.path("lab"), name),
-                                             partition);
+    return std::make_unique<TestParticipant>(
+        domain, name, check_security_files(temp.path("lab"), name), partition);
   };
   auto controller = identity("controller");
   auto bridge = identity("bridge");
