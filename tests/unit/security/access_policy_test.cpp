@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "maglev/deployment/dds_settings.hpp"
+#include "maglev/runtime/dds_context.hpp"
 #include "maglev/security/security_error.hpp"
 #include "security_test_support.hpp"
 
@@ -129,6 +131,16 @@ TEST(AccessPolicy, RefusesNamesThatCannotBeSubjectsAndReservedNames) {
   plan.participants[0].outputs[0].topic = "bogie/*";
   EXPECT_THAT([&] { access_policy(plan); },
               ::testing::ThrowsMessage<SecurityError>(HasSubstr("pattern character")));
+}
+
+TEST(AccessPolicy, NamesTheTopicsAndPartitionsTheRuntimeUses) {
+  // The policy keeps its own copy of the runtime's control topic names (it does not link the
+  // DDS runtime): they must not drift apart.
+  EXPECT_EQ(status_topic("plant"), runtime::status_topic("plant"));
+  EXPECT_STREQ(kGrantTopic, runtime::kGrantTopic);
+  EXPECT_TRUE(test::matches({kRunPartitionPattern}, deployment::run_partition(7)));
+  EXPECT_TRUE(test::matches({kRunPartitionPattern}, deployment::run_partition(7, "a1b2c3")));
+  EXPECT_FALSE(test::matches({kRunPartitionPattern}, ""));
 }
 
 TEST(AccessPolicy, UnknownIdentityListsTheKnownOnes) {
