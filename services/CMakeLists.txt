@@ -44,4 +44,7 @@ maglev_executable(maglev-controller ${CMAKE_CURRENT_SOURCE_DIR}/controller/app/m
 maglev_executable(maglev-clock ${CMAKE_CURRENT_SOURCE_DIR}/clock/app/main.cpp maglev_clock maglev_participant)
 maglev_executable(maglev-run ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/main.cpp maglev_launcher maglev_participant)
 target_sources(maglev-run PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/progress_line.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/supervisor.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/supervisor.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/launcher/app/live_option.cpp)
+# --live: maglev-live's address is checked before anything starts (services/live).
+target_link_libraries(maglev-run PRIVATE maglev_live)

@@ -5,6 +5,7 @@
 //              [--qos FILE] [--transport local|lan|discovery-server|peers] [--interface NAME]...
 //              [--discovery-server [ID@]ADDR[:PORT]]... [--peer ADDR[:PORT]]... [--udp-only]
 //              [--security DIR] [--ready-timeout S] [--log-level LEVEL]
+//              [--live [ADDR:PORT]] [--live-port-file FILE]
 //
 // Distributed (default): every participant and the clock run as their own OS process; their
 // logs are forwarded with a [name] prefix; a progress line shows step, simulated time and
@@ -13,6 +14,8 @@
 // line (to start them by hand, on other hosts too); --skip NAME leaves one out for that.
 // --here NAME,... runs only those processes (participants, "clock", "discovery-server") on
 // this host: one maglev-run per host, all with the same --session, make one launch.
+// --live [ADDR:PORT] serves the run to Foxglove/Lichtblick and the built-in page (maglev-live,
+// default 127.0.0.1:8765; port 0 picks a free one, written to --live-port-file).
 //
 // Exit codes: 0 complete; 1 a process failed (named); 3 timeout (who is missing is named);
 // 4 bad usage or scenario (nothing started); 130 interrupted.
@@ -28,6 +31,7 @@
 #include <mutex>
 #include <optional>
 
+#include "live_option.hpp"
 #include "maglev/launcher/fused_runner.hpp"
 #include "maglev/launcher/launch_plan.hpp"
 #include "maglev/launcher/summary.hpp"
@@ -54,7 +58,8 @@ constexpr const char* kUsage =
     "                  [--qos FILE] [--transport local|lan|discovery-server|peers]\n"
     "                  [--interface NAME]... [--discovery-server [ID@]ADDR[:PORT]]...\n"
     "                  [--peer ADDR[:PORT]]... [--udp-only] [--security DIR]\n"
-    "                  [--ready-timeout S] [--log-level LEVEL]\n";
+    "                  [--ready-timeout S] [--log-level LEVEL]\n"
+    "                  [--live [ADDR:PORT]] [--live-port-file FILE]\n";
 
 void write_json(const std::string& path, const nlohmann::json& value) {
   std::ofstream out(path);
@@ -156,7 +161,8 @@ int run_fused(const runtime::CommandLine& args, const scenario::LoadedScenario& 
 }
 
 int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScenario& loaded,
-                    participant::RunSettings settings, double progress_interval) {
+                    participant::RunSettings settings, double progress_interval,
+                    const std::optional<std::string>& live_address) {
   launcher::LaunchRequest request;
   request.scenario = std::filesystem::absolute(args.positional()[0]);
   if (!args.values("here").empty())
@@ -175,6 +181,9 @@ int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScen
     settings.dds.session = deployment::make_session_nonce();
   }
   auto launch = launcher::make_launch_plan(loaded, settings, request);
+  if (live_address)
+    launcher::add_live_service(launch, request, settings, *live_address,
+                               args.value("live-port-file"));
 
   if (args.flag("print-commands")) {
     for (const auto& command : launch.services)
@@ -250,8 +259,11 @@ int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScen
 }
 
 int run(int argc, char** argv) {
+  auto live = launcher::take_live_option(argc, argv);  // --live [ADDR:PORT]
+  auto live_argv = live.argv();
   const auto args = participant::run_command_line(
-      argc, argv, {"summary-json", "ready-timeout", "progress-interval"},
+      static_cast<int>(live.rest.size()), live_argv.data(),
+      {"summary-json", "ready-timeout", "progress-interval", "live-port-file"},
       {"fused", "print-commands", "help"}, {"skip", "here"});
   if (args.flag("help") || args.positional().size() != 1) {
     std::fputs(kUsage, args.flag("help") ? stdout : stderr);
@@ -267,8 +279,13 @@ int run(int argc, char** argv) {
   if (const auto timeout = args.number("ready-timeout"); timeout && !(*timeout > 0))
     throw runtime::UsageError("--ready-timeout: expected a time > 0 s, got " +
                               *args.value("ready-timeout"));
+  if (live.address) {
+    if (args.flag("fused"))
+      throw runtime::UsageError("--live watches a distributed run, not --fused");
+    if (!args.flag("print-commands")) launcher::check_live_address(*live.address);
+  }
   if (args.flag("fused")) return run_fused(args, loaded, settings, progress_interval);
-  return run_distributed(args, loaded, settings, progress_interval);
+  return run_distributed(args, loaded, settings, progress_interval, live.address);
 }
 
 }  // namespace

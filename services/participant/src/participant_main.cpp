@@ -58,6 +58,7 @@ int participant_main(int argc, char** argv, std::string_view program,
     host.ready_timeout_s = lockstep.ready_timeout_s;
     host.stall_timeout_s = lockstep.stall_timeout_s;
     host.record_batches = settings.record && settings.record->batched;
+    host.live_batches = settings.live_feed;
     host.real_time = lockstep.real_time;
     host.engine.skip_missing_steps = lockstep.real_time;
 

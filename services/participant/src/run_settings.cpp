@@ -11,7 +11,9 @@ using deployment::TransportProfile;
 
 const std::set<std::string> kValueOptions = {"domain",    "run-id", "session",   "qos",
                                              "log-level", "record", "transport", "security"};
-const std::set<std::string> kFlags = {"udp-only"};
+// --live-feed: maglev-run --live asks the producers for their sample batches (for maglev-live)
+// even when the run is not recorded.
+const std::set<std::string> kFlags = {"udp-only", "live-feed"};
 const std::set<std::string> kRepeatable = {"interface", "discovery-server", "peer"};
 
 TransportProfile profile_of(scenario::Deployment::Transport transport) {
@@ -149,6 +151,7 @@ RunSettings run_settings(const runtime::CommandLine& args, const scenario::Loade
   settings.dds = dds_settings(args, settings.dds);
 
   settings.log_level = args.value("log-level").value_or("");
+  settings.live_feed = args.flag("live-feed");
   if (scenario.has_record() || args.value("record")) {
     RecordSettings record;
     const auto& block = scenario.record();

@@ -85,7 +85,8 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
       dds_->create_reader(dds_->topic(topics::kMaggyPwm, command_codec.make_type_support()),
                           runtime::kDataReaderProfile, listener_.get(),
                           StatusMask::data_available()));
-  if (settings.record && settings.record->batched) {
+  recorded_batches_ = settings.record && settings.record->batched;
+  if (recorded_batches_ || settings.live_feed) {
     batch_.participant(setup_.name);
     batch_.run_id(settings.dds.run_id);
     batch_writer_ = dds_->create_writer(
@@ -126,7 +127,8 @@ int RigBridge::run() {
 }
 
 std::string RigBridge::unmatched_connections() {
-  return runtime::describe_unmatched(writers_, setup_.expected_readers, readers_, batch_writer_);
+  return runtime::describe_unmatched(writers_, setup_.expected_readers, readers_,
+                                     recorded_batches_ ? batch_writer_ : nullptr);
 }
 
 void RigBridge::grant_through(std::int64_t) {

@@ -160,6 +160,7 @@ class RigBridge final : public runtime::LockstepTask {
   std::vector<std::pair<std::string, eprosima::fastdds::dds::DataWriter*>> writers_;
   std::vector<std::pair<std::string, eprosima::fastdds::dds::DataReader*>> readers_;
   eprosima::fastdds::dds::DataWriter* batch_writer_ = nullptr;
+  bool recorded_batches_ = false;  // the recorder reads the batches (and must have matched)
   std::unique_ptr<runtime::DdsContext> dds_;
   std::unique_ptr<runtime::LockstepSession> session_;
 

@@ -58,6 +58,20 @@
       </qos>
     </data_reader>
 
+    <!-- Observers outside the lockstep (maglev-live): best effort, so a writer never waits for
+         them, never repairs for them and keeps nothing for them; a slow observer loses
+         samples, the run loses nothing. -->
+    <data_reader profile_name="maglev_observer_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+
     <!-- Control (status, grants): the latest value per instance, kept for late joiners.
          Liveliness lets the clock notice a participant that died or hung. -->
     <data_writer profile_name="maglev_control_writer">

@@ -65,7 +65,8 @@ class ParticipantHost::Impl final : public LockstepTask {
   int run() { return session_->run(); }
 
   std::string unmatched_connections() override {
-    return describe_unmatched(writers_, options_.expected_readers, readers_, batch_writer_);
+    return describe_unmatched(writers_, options_.expected_readers, readers_,
+                              options_.record_batches ? batch_writer_ : nullptr);
   }
   void grant_through(std::int64_t step) override {
     engine_.grant_through(step);
@@ -178,7 +179,7 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
                             kDataReaderProfile, listeners_.back().get(),
                             StatusMask::data_available()));
   }
-  if (options_.record_batches && !component_.outputs().empty()) {
+  if ((options_.record_batches || options_.live_batches) && !component_.outputs().empty()) {
     batch_.participant(options_.name);
     batch_.run_id(options_.dds.run_id);
     batch_writer_ = dds_->create_writer(

@@ -46,7 +46,8 @@ class RunMonitor::Impl final : public DataReaderListener {
     while (reader->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || status.run_id() != run_id_ || !callbacks_.on_status) continue;
       callbacks_.on_status({status.name(), static_cast<int>(status.state()),
-                            status.completed_step(), status.detail()});
+                            status.completed_step(), status.detail(), status.summary_json(),
+                            status.digest(), status.samples_published()});
     }
   }
 

@@ -29,6 +29,9 @@ struct RunSettings {
   std::string log_level;
   // Set when the run is recorded: by --record FILE, or the scenario's `record` block.
   std::optional<RecordSettings> record;
+  // --live-feed: producers publish their sample batches for a live viewer (maglev-live), which
+  // no producer waits for.
+  bool live_feed = false;
   // Where the discovery server(s) of the scenario are to be started by maglev-run.
   std::vector<deployment::DiscoveryServerSettings> servers_to_start;
 };

@@ -31,6 +31,8 @@ struct HostOptions {
   double stall_timeout_s = 10.0;
   // The run is recorded with batches: hand every published sample to the recorder.
   bool record_batches = false;
+  // Publish the batches for a live viewer too (maglev-run --live); nobody is waited for.
+  bool live_batches = false;
   bool real_time = false;  // steps paced by the wall clock; missing samples skipped, counted
 };
 

@@ -18,6 +18,11 @@ struct MonitoredStatus {
   int state = 0;  // control::ParticipantState
   std::int64_t completed_step = -1;
   std::string detail;
+  // RUNNING: the task's live figures (JSON, e.g. the rig's pacing; "" if none); DONE: its
+  // partial summary.
+  std::string summary_json;
+  std::uint64_t digest = 0;
+  std::uint64_t samples_published = 0;
 };
 
 struct MonitoredGrant {

@@ -1,0 +1,37 @@
+#pragma once
+// maglev-run --live [ADDR:PORT]: maglev-live as a service of the launch (started first,
+// stopped after the participants), and --live-feed for every participant, so the producers
+// hand their sample batches to it whether or not the run is recorded.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "maglev/launcher/launch_plan.hpp"
+#include "maglev/participant/run_settings.hpp"
+
+namespace maglev::launcher {
+
+inline constexpr const char* kLiveName = "live";
+inline constexpr const char* kDefaultLiveAddress = "127.0.0.1:8765";
+
+// The command line without `--live [ADDR:PORT]` (an option whose value may be left out: the
+// next word is its value when it looks like ADDRESS:PORT), and that address if it was given.
+struct LiveArguments {
+  std::vector<std::string> rest;
+  std::optional<std::string> address;
+  std::vector<char*> argv();  // pointers into `rest`, argv[0] first
+};
+LiveArguments take_live_option(int argc, char** argv);
+
+// Throws runtime::UsageError when maglev-live could not listen there (a bad address, one that
+// is not this host's, a port in use), before anything starts.
+void check_live_address(const std::string& address);
+
+// Adds maglev-live to the services (on the host that runs the clock) and --live-feed to every
+// participant's command.
+void add_live_service(LaunchPlan& launch, const LaunchRequest& request,
+                      const participant::RunSettings& settings, const std::string& address,
+                      const std::optional<std::string>& port_file);
+
+}  // namespace maglev::launcher

@@ -1,0 +1,183 @@
+// maglev-live: a run or a recording, live in Foxglove, Lichtblick or the built-in page.
+//
+//   maglev-live --scenario FILE [--address ADDR:PORT] [--port-file FILE]
+//               [--feed auto|batches|topics] [--allow-client-publish] [--web-root DIR]
+//               [--session S] [--domain N] [--run-id N] [--transport ...] [DDS options]
+//   maglev-live RECORDING.mcap [--address ADDR:PORT] [--port-file FILE] [--rate R] [--paused]
+//               [--loop] [--allow-client-publish] [--web-root DIR]
+//
+// One port (default 127.0.0.1:8765: loopback unless told otherwise) speaks the Foxglove
+// WebSocket protocol (subprotocol foxglove.websocket.v1) and serves the built-in page over
+// HTTP. A live run is observed from outside the lockstep and never steered; a recording plays
+// at its simulated times, with play/pause/seek/rate as protocol parameters. Clients cannot
+// publish unless --allow-client-publish (and then only to each other, never to the run).
+// `maglev-run SCENARIO --live` starts it for a run; started by hand, give the run's --session
+// (and whatever else maglev-run --print-commands shows). It serves until SIGINT/SIGTERM.
+//
+// Exit codes: 0 stopped by a signal; 1 failed; 4 bad usage, scenario, recording or address.
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "maglev/launcher/recording_setup.hpp"
+#include "maglev/live/live_run.hpp"
+#include "maglev/live/recording_player.hpp"
+#include "maglev/live/server.hpp"
+#include "maglev/participant/guarded_main.hpp"
+#include "maglev/participant/run_settings.hpp"
+#include "maglev/recording/recording.hpp"
+#include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/process.hpp"
+#include "maglev/scenario/scenario.hpp"
+
+namespace {
+
+using namespace maglev;
+using runtime::ExitCode;
+
+constexpr const char* kUsage =
+    "usage: maglev-live --scenario FILE [--address ADDR:PORT] [--port-file FILE]\n"
+    "                   [--feed auto|batches|topics] [--allow-client-publish] [--web-root DIR]\n"
+    "                   [--session S] [--domain N] [--run-id N] [--transport ...] [--log-level L]\n"
+    "       maglev-live RECORDING.mcap [--address ADDR:PORT] [--port-file FILE] [--rate R]\n"
+    "                   [--paused] [--loop] [--allow-client-publish] [--web-root DIR]\n";
+
+std::filesystem::path default_web_root() {
+  const auto installed = runtime::executable_dir() / ".." / "share" / "maglev" / "web";
+  if (std::filesystem::exists(installed / "index.html"))
+    return std::filesystem::weakly_canonical(installed);
+  return MAGLEV_SOURCE_WEB_DIR;
+}
+
+live::Feed parse_feed(const std::string& text) {
+  if (text == "auto") return live::Feed::kAuto;
+  if (text == "batches") return live::Feed::kBatches;
+  if (text == "topics") return live::Feed::kTopics;
+  throw runtime::UsageError("--feed '" + text + "': expected auto, batches or topics");
+}
+
+void write_port_file(const std::filesystem::path& path, std::uint16_t port) {
+  // Written whole under another name, then renamed: a reader never sees half a number.
+  const auto partial = path.string() + ".partial";
+  {
+    std::ofstream out(partial);
+    out << port << "\n";
+    if (!out) throw std::runtime_error("cannot write " + partial);
+  }
+  std::filesystem::rename(partial, path);
+}
+
+int serve(const runtime::CommandLine& args) {
+  const bool recording_mode = !args.positional().empty();
+  if (args.positional().size() > 1 || recording_mode == args.value("scenario").has_value())
+    throw runtime::UsageError(std::string("give --scenario FILE (a live run) or one recording\n") +
+                              kUsage);
+  live::ListenAddress address{"127.0.0.1", 8765};
+  if (const auto text = args.value("address")) {
+    try {
+      address = live::parse_listen_address(*text);
+    } catch (const live::ServerError& error) {
+      throw runtime::UsageError(std::string("--address: ") + error.what());
+    }
+  }
+  live::ServerOptions server_options;
+  server_options.address = address.address;
+  server_options.port = address.port;
+  server_options.web_root = args.value("web-root").value_or(default_web_root().string());
+  if (!std::filesystem::exists(server_options.web_root / "index.html"))
+    throw runtime::UsageError("--web-root " + server_options.web_root.string() +
+                              ": no index.html there");
+
+  live::Hub::Identity identity;
+  identity.name = std::string("maglev-live ") + runtime::software_version();
+  identity.allow_client_publish = args.flag("allow-client-publish");
+
+  std::unique_ptr<live::Hub> hub;
+  std::unique_ptr<live::RecordingPlayer> player;
+  std::unique_ptr<live::LiveRun> run;
+  if (recording_mode) {
+    const std::filesystem::path file = args.positional()[0];
+    identity.metadata = {{"mode", "recording"}, {"file", file.string()}};
+    hub = std::make_unique<live::Hub>(identity);
+    live::PlaybackOptions playback;
+    playback.rate = args.number("rate").value_or(1.0);
+    playback.paused = args.flag("paused");
+    playback.loop = args.flag("loop");
+    if (!(playback.rate >= 0.01 && playback.rate <= 1000))
+      throw runtime::UsageError("--rate: expected 0.01..1000");
+    try {
+      player = std::make_unique<live::RecordingPlayer>(*hub, file, playback);
+    } catch (const std::exception& error) {
+      throw runtime::UsageError(file.string() + ": " + error.what());
+    }
+    hub->set_parameter_provider(player.get());
+  } else {
+    const auto loaded = scenario::load_scenario(args.required("scenario"));
+    const auto settings = participant::run_settings(args, loaded);
+    // The topics as the recorder would see them (with their producers, periods and types).
+    const auto plan = participant::effective_plan(loaded, settings);
+    const auto recorded = scenario::with_recorder(plan);
+    const auto info = launcher::recording_info(loaded, recorded, settings, "live");
+    live::LiveRunOptions options;
+    options.dds = settings.dds;
+    options.scenario_name = loaded.scenario.name();
+    for (const auto& p : plan.participants) options.participants.push_back(p.name);
+    options.topics = info.topics;
+    options.total_steps = plan.total_steps;
+    options.base_step_ns = plan.base_step_ns;
+    options.feed = parse_feed(args.value("feed").value_or("auto"));
+    identity.metadata = {{"mode", "live"},
+                         {"scenario", loaded.scenario.name()},
+                         {"run_id", std::to_string(settings.dds.run_id)},
+                         {"session", settings.dds.session}};
+    hub = std::make_unique<live::Hub>(identity);
+    run = std::make_unique<live::LiveRun>(*hub, options);
+  }
+
+  std::unique_ptr<live::LiveServer> server;
+  try {
+    server = std::make_unique<live::LiveServer>(server_options, *hub);
+  } catch (const live::ServerError& error) {
+    throw runtime::UsageError(error.what());
+  }
+  if (const auto file = args.value("port-file")) write_port_file(*file, server->port());
+  server->start();
+  if (player) player->start();
+  spdlog::info(
+      "live: serving {} — Foxglove/Lichtblick: open connection, Foxglove WebSocket, "
+      "ws://{}:{}",
+      server->url(), address.address, server->port());
+  if (identity.allow_client_publish)
+    spdlog::warn("live: clients may publish (to each other only; nothing reaches the run)");
+
+  while (!runtime::stop_requested()) {
+    if (run) run->tick();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  spdlog::info("live: stopping (signal {}), {} clients connected", runtime::stop_signal(),
+               hub->client_count());
+  if (player) player->stop();
+  server->stop();
+  run.reset();
+  return ExitCode::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return participant::guarded_main("maglev-live", [&]() -> int {
+    const auto args = participant::run_command_line(
+        argc, argv, {"scenario", "address", "port-file", "feed", "web-root", "rate"},
+        {"allow-client-publish", "paused", "loop", "help", "live-feed"});
+    if (args.flag("help")) {
+      std::fputs(kUsage, stdout);
+      return ExitCode::kExitOk;
+    }
+    runtime::setup_logging(args.value("log-level").value_or(""));
+    runtime::install_stop_signals();
+    return serve(args);
+  });
+}
