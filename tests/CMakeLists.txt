@@ -41,3 +41,6 @@ maglev_unit_test(unit_rig rig LIBS maglev_rig maglev_rig_emulator maglev_rig_io 
 maglev_integration_test(integration_rig integration/rig_test.cpp RUN_SERIAL TRUE)
 target_link_libraries(integration_rig PRIVATE maglev_core)
 maglev_integration_test(integration_reproduction integration/reproduction_test.cpp)
+# Watching runs live: Foxglove's client and headless Chromium against real runs (Node packages
+# and Debian's chromium from scripts/setup). Serial: the browser and ten viewers load the cores.
+maglev_integration_test(integration_live integration/live_test.cpp RUN_SERIAL TRUE)

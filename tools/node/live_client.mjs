@@ -5,8 +5,12 @@
 // sample of the same topic and step (read with the official @mcap/core reader).
 //
 //   node live_client.mjs (--url ws://HOST:PORT | --port-file FILE) [--clients N] [--for-s S]
-//        [--count-only] [--recording FILE.mcap] [--timeout-s S]
+//        [--count-only] [--recording FILE.mcap] [--timeout-s S] [--set NAME=JSON]...
+//        [--until-state STATE]
 //
+// --set sends the parameters (setParameters) once every channel is subscribed: a recording's
+// playback.paused, playback.rate, playback.position_s. --until-state ends each client when the
+// run-state channel says STATE ("complete", "ended").
 // It runs until the server closes the connection (the run ended), or for --for-s seconds,
 // then prints one JSON report: per client the channels, the messages per topic, the time
 // frames, the run states; with --recording, per topic the samples matched and mismatched.
@@ -25,7 +29,7 @@ const { parseIDL } = omgidlParser;
 const { MessageReader } = omgidlSerialization;
 const { FoxgloveClient } = wsProtocol;
 
-const options = { clients: 1, forS: 0, countOnly: false, timeoutS: 180 };
+const options = { clients: 1, forS: 0, countOnly: false, timeoutS: 180, set: [] };
 const argv = process.argv.slice(2);
 for (let i = 0; i < argv.length; ++i) {
   const next = () => argv[++i];
@@ -37,6 +41,12 @@ for (let i = 0; i < argv.length; ++i) {
     case "--count-only": options.countOnly = true; break;
     case "--recording": options.recording = next(); break;
     case "--timeout-s": options.timeoutS = Number(next()); break;
+    case "--set": {
+      const [name, ...value] = next().split("=");
+      options.set.push({ name, value: JSON.parse(value.join("=")) });
+      break;
+    }
+    case "--until-state": options.untilState = next(); break;
     default: console.error(`unknown argument ${argv[i]}`); process.exit(2);
   }
 }
@@ -93,7 +103,12 @@ function runClient(url, index) {
           report.errors.push(`channel ${channel.topic}: ${error.message}`);
         }
       }
+      if (options.set.length > 0 && !report.parametersSet) {
+        report.parametersSet = true;
+        client.setParameters(options.set.map(({ name, value }) => (typeof value === "number" ? { name, value, type: "float64" } : { name, value })), "client-set");
+      }
     });
+    client.on("parameterValues", ({ parameters }) => { report.parameters = parameters; });
     client.on("time", ({ timestamp }) => { report.timeFrames += 1; report.lastTimeNs = timestamp.toString(); });
     client.on("message", ({ subscriptionId, timestamp, data }) => {
       const entry = readers.get(subscriptionTopic.get(subscriptionId));
@@ -103,6 +118,11 @@ function runClient(url, index) {
         if (entry.encoding === "json") {
           report.runStates += 1;
           report.lastRunState = JSON.parse(new TextDecoder().decode(data));
+          (report.states ??= new Set()).add(report.lastRunState.state);
+          if (options.untilState && report.lastRunState.state === options.untilState) {
+            client.close();
+            finish(`state ${options.untilState}`);
+          }
         } else if (entry.reader) {
           const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
           const decoded = entry.reader.readMessage(bytes);
@@ -160,7 +180,7 @@ async function compare(reports) {
 try {
   const url = await serverUrl();
   const reports = await Promise.all(Array.from({ length: options.clients }, (_, i) => runClient(url, i)));
-  const out = { url, clients: reports.map(({ samples, ...rest }) => ({ ...rest, decoded: Object.fromEntries(Object.entries(samples).map(([t, s]) => [t, s.length])) })) };
+  const out = { url, clients: reports.map(({ samples, states, ...rest }) => ({ ...rest, states: [...(states ?? [])], decoded: Object.fromEntries(Object.entries(samples).map(([t, s]) => [t, s.length])) })) };
   let failed = reports.some((r) => r.errors.length > 0);
   if (options.recording) {
     out.comparison = await compare(reports);

@@ -5,13 +5,15 @@
 //
 //   node live_page_check.mjs (--url http://HOST:PORT/ | --port-file FILE) --screenshot FILE.png
 //        [--min-samples N] [--min-draws N] [--settle-ms MS] [--kill] [--timeout-s S]
+//        [--ready-file FILE]
+//
+// --ready-file is written once the browser is up, before the page is opened: a caller can
+// start the run then (a browser can take seconds to start on a loaded machine).
 //
 // Prints JSON: the page's counters, the run state it shows, the browser's pid. Exits 1 when the
 // page did not draw samples in time or reported errors.
 import { chromium } from "playwright-core";
-import { mkdtemp, readFile, rm } from "node:fs/promises";
-import { tmpdir } from "node:os";
-import { join } from "node:path";
+import { readFile, writeFile } from "node:fs/promises";
 
 const options = { minSamples: 500, minDraws: 6, settleMs: 0, kill: false, timeoutS: 120 };
 const argv = process.argv.slice(2);
@@ -25,6 +27,7 @@ for (let i = 0; i < argv.length; ++i) {
     case "--min-draws": options.minDraws = Number(next()); break;
     case "--settle-ms": options.settleMs = Number(next()); break;
     case "--kill": options.kill = true; break;
+    case "--ready-file": options.readyFile = next(); break;
     case "--timeout-s": options.timeoutS = Number(next()); break;
     default: console.error(`unknown argument ${argv[i]}`); process.exit(2);
   }
@@ -44,23 +47,25 @@ async function pageUrl() {
   throw new Error(`no port in ${options.portFile}`);
 }
 
-const profile = await mkdtemp(join(tmpdir(), "maglev-chromium-"));
 let browser;
+let server;
 let exitCode = 0;
 try {
-  const url = await pageUrl();
-  // The flags keep Chromium off the network (closed here) and fit running as root in CI.
-  browser = await chromium.launch({
+  // The flags keep Chromium off the network (closed here) and fit running as root in CI;
+  // Playwright gives it a fresh temporary profile of its own (--user-data-dir).
+  server = await chromium.launchServer({
     executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
     headless: true,
     args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-      "--disable-background-networking", "--disable-component-update", "--disable-sync",
-      `--user-data-dir=${profile}`],
+      "--disable-background-networking", "--disable-component-update", "--disable-sync"],
   });
+  browser = await chromium.connect(server.wsEndpoint());  // a loopback pipe to our own browser
   const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
   const consoleErrors = [];
   page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
   page.on("pageerror", (e) => consoleErrors.push(String(e)));
+  if (options.readyFile) await writeFile(options.readyFile, `${server.process()?.pid}\n`);
+  const url = await pageUrl();  // the browser is up first: a short run is not over before it is
   await page.goto(url);
   await page.waitForFunction(
     ([samples, draws]) => window.maglevLive && window.maglevLive.samples >= samples &&
@@ -69,12 +74,13 @@ try {
   if (options.settleMs > 0) await page.waitForTimeout(options.settleMs);
   const counters = await page.evaluate(() => ({ ...window.maglevLive }));
   if (options.screenshot) await page.screenshot({ path: options.screenshot, fullPage: true });
-  const pid = browser.process()?.pid ?? null;
+  const pid = server.process()?.pid ?? null;
   const report = { url, pid, counters, consoleErrors, killed: false };
-  if (options.kill && browser.process()) {
-    browser.process().kill("SIGKILL");  // the run must not notice
+  if (options.kill && server.process()) {
+    server.process().kill("SIGKILL");  // the run must not notice
     report.killed = true;
     browser = null;
+    server = null;
   }
   if (counters.errors.length > 0 || consoleErrors.length > 0) exitCode = 1;
   console.log(JSON.stringify(report));
@@ -83,6 +89,6 @@ try {
   exitCode = 1;
 } finally {
   if (browser) await browser.close().catch(() => {});
-  await rm(profile, { recursive: true, force: true });
+  if (server) await server.close().catch(() => {});
 }
 process.exit(exitCode);

@@ -45,7 +45,8 @@ void check_live_address(const std::string& address) {
 
 void add_live_service(LaunchPlan& launch, const LaunchRequest& request,
                       const participant::RunSettings& settings, const std::string& address,
-                      const std::optional<std::string>& port_file) {
+                      const std::optional<std::string>& port_file,
+                      const std::optional<std::string>& max_rate) {
   for (auto& participant : launch.participants) participant.argv.emplace_back("--live-feed");
   if (!launch.clock) return;  // the viewer runs beside the clock
   Command live{
@@ -56,6 +57,7 @@ void add_live_service(LaunchPlan& launch, const LaunchRequest& request,
   if (request.record) live.argv.insert(live.argv.end(), {"--record", *request.record});
   live.argv.insert(live.argv.end(), {"--address", address});
   if (port_file) live.argv.insert(live.argv.end(), {"--port-file", *port_file});
+  if (max_rate) live.argv.insert(live.argv.end(), {"--max-rate", *max_rate});
   if (!settings.log_level.empty())
     live.argv.insert(live.argv.end(), {"--log-level", settings.log_level});
   launch.services.push_back(std::move(live));

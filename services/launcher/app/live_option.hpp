@@ -32,6 +32,7 @@ void check_live_address(const std::string& address);
 // participant's command.
 void add_live_service(LaunchPlan& launch, const LaunchRequest& request,
                       const participant::RunSettings& settings, const std::string& address,
-                      const std::optional<std::string>& port_file);
+                      const std::optional<std::string>& port_file,
+                      const std::optional<std::string>& max_rate);
 
 }  // namespace maglev::launcher

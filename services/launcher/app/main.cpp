@@ -5,7 +5,7 @@
 //              [--qos FILE] [--transport local|lan|discovery-server|peers] [--interface NAME]...
 //              [--discovery-server [ID@]ADDR[:PORT]]... [--peer ADDR[:PORT]]... [--udp-only]
 //              [--security DIR] [--ready-timeout S] [--log-level LEVEL]
-//              [--live [ADDR:PORT]] [--live-port-file FILE]
+//              [--live [ADDR:PORT]] [--live-port-file FILE] [--live-max-rate HZ]
 //
 // Distributed (default): every participant and the clock run as their own OS process; their
 // logs are forwarded with a [name] prefix; a progress line shows step, simulated time and
@@ -15,7 +15,8 @@
 // --here NAME,... runs only those processes (participants, "clock", "discovery-server") on
 // this host: one maglev-run per host, all with the same --session, make one launch.
 // --live [ADDR:PORT] serves the run to Foxglove/Lichtblick and the built-in page (maglev-live,
-// default 127.0.0.1:8765; port 0 picks a free one, written to --live-port-file).
+// default 127.0.0.1:8765; port 0 picks a free one, written to --live-port-file; at most
+// --live-max-rate samples per second and topic to each viewer, default 200, 0 for all).
 //
 // Exit codes: 0 complete; 1 a process failed (named); 3 timeout (who is missing is named);
 // 4 bad usage or scenario (nothing started); 130 interrupted.
@@ -59,7 +60,7 @@ constexpr const char* kUsage =
     "                  [--interface NAME]... [--discovery-server [ID@]ADDR[:PORT]]...\n"
     "                  [--peer ADDR[:PORT]]... [--udp-only] [--security DIR]\n"
     "                  [--ready-timeout S] [--log-level LEVEL]\n"
-    "                  [--live [ADDR:PORT]] [--live-port-file FILE]\n";
+    "                  [--live [ADDR:PORT]] [--live-port-file FILE] [--live-max-rate HZ]\n";
 
 void write_json(const std::string& path, const nlohmann::json& value) {
   std::ofstream out(path);
@@ -183,7 +184,7 @@ int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScen
   auto launch = launcher::make_launch_plan(loaded, settings, request);
   if (live_address)
     launcher::add_live_service(launch, request, settings, *live_address,
-                               args.value("live-port-file"));
+                               args.value("live-port-file"), args.value("live-max-rate"));
 
   if (args.flag("print-commands")) {
     for (const auto& command : launch.services)
@@ -263,7 +264,7 @@ int run(int argc, char** argv) {
   auto live_argv = live.argv();
   const auto args = participant::run_command_line(
       static_cast<int>(live.rest.size()), live_argv.data(),
-      {"summary-json", "ready-timeout", "progress-interval", "live-port-file"},
+      {"summary-json", "ready-timeout", "progress-interval", "live-port-file", "live-max-rate"},
       {"fused", "print-commands", "help"}, {"skip", "here"});
   if (args.flag("help") || args.positional().size() != 1) {
     std::fputs(kUsage, args.flag("help") ? stdout : stderr);
@@ -283,6 +284,8 @@ int run(int argc, char** argv) {
     if (args.flag("fused"))
       throw runtime::UsageError("--live watches a distributed run, not --fused");
     if (!args.flag("print-commands")) launcher::check_live_address(*live.address);
+    if (const auto rate = args.number("live-max-rate"); rate && *rate < 0)
+      throw runtime::UsageError("--live-max-rate: expected samples per second >= 0");
   }
   if (args.flag("fused")) return run_fused(args, loaded, settings, progress_interval);
   return run_distributed(args, loaded, settings, progress_interval, live.address);

@@ -1,22 +1,26 @@
 // maglev-live: a run or a recording, live in Foxglove, Lichtblick or the built-in page.
 //
 //   maglev-live --scenario FILE [--address ADDR:PORT] [--port-file FILE]
-//               [--feed auto|batches|topics] [--allow-client-publish] [--web-root DIR]
+//               [--feed auto|batches|topics] [--max-rate HZ] [--allow-client-publish]
+//               [--web-root DIR]
 //               [--session S] [--domain N] [--run-id N] [--transport ...] [DDS options]
 //   maglev-live RECORDING.mcap [--address ADDR:PORT] [--port-file FILE] [--rate R] [--paused]
-//               [--loop] [--allow-client-publish] [--web-root DIR]
+//               [--loop] [--max-rate HZ] [--allow-client-publish] [--web-root DIR]
 //
 // One port (default 127.0.0.1:8765: loopback unless told otherwise) speaks the Foxglove
 // WebSocket protocol (subprotocol foxglove.websocket.v1) and serves the built-in page over
 // HTTP. A live run is observed from outside the lockstep and never steered; a recording plays
 // at its simulated times, with play/pause/seek/rate as protocol parameters. Clients cannot
 // publish unless --allow-client-publish (and then only to each other, never to the run).
+// --max-rate HZ: at most HZ samples per second of each topic to each client (default 200;
+// 0 sends every sample).
 // `maglev-run SCENARIO --live` starts it for a run; started by hand, give the run's --session
 // (and whatever else maglev-run --print-commands shows). It serves until SIGINT/SIGTERM.
 //
 // Exit codes: 0 stopped by a signal; 1 failed; 4 bad usage, scenario, recording or address.
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <fstream>
@@ -40,10 +44,12 @@ using runtime::ExitCode;
 
 constexpr const char* kUsage =
     "usage: maglev-live --scenario FILE [--address ADDR:PORT] [--port-file FILE]\n"
-    "                   [--feed auto|batches|topics] [--allow-client-publish] [--web-root DIR]\n"
+    "                   [--feed auto|batches|topics] [--max-rate HZ] [--allow-client-publish]\n"
+    "                   [--web-root DIR]\n"
     "                   [--session S] [--domain N] [--run-id N] [--transport ...] [--log-level L]\n"
     "       maglev-live RECORDING.mcap [--address ADDR:PORT] [--port-file FILE] [--rate R]\n"
-    "                   [--paused] [--loop] [--allow-client-publish] [--web-root DIR]\n";
+    "                   [--paused] [--loop] [--max-rate HZ] [--allow-client-publish]\n"
+    "                   [--web-root DIR]\n";
 
 std::filesystem::path default_web_root() {
   const auto installed = runtime::executable_dir() / ".." / "share" / "maglev" / "web";
@@ -87,6 +93,10 @@ int serve(const runtime::CommandLine& args) {
   server_options.address = address.address;
   server_options.port = address.port;
   server_options.web_root = args.value("web-root").value_or(default_web_root().string());
+  if (const auto rate = args.number("max-rate")) {
+    if (*rate < 0) throw runtime::UsageError("--max-rate: expected samples per second >= 0");
+    server_options.max_rate_hz = *rate;
+  }
   if (!std::filesystem::exists(server_options.web_root / "index.html"))
     throw runtime::UsageError("--web-root " + server_options.web_root.string() +
                               ": no index.html there");
@@ -162,6 +172,14 @@ int serve(const runtime::CommandLine& args) {
   if (player) player->stop();
   server->stop();
   run.reset();
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  // What serving cost this host (the bench reads it).
+  spdlog::info("live: CPU time used: {:.3f} s user, {:.3f} s system", seconds(usage.ru_utime),
+               seconds(usage.ru_stime));
   return ExitCode::kExitOk;
 }
 
@@ -170,7 +188,7 @@ int serve(const runtime::CommandLine& args) {
 int main(int argc, char** argv) {
   return participant::guarded_main("maglev-live", [&]() -> int {
     const auto args = participant::run_command_line(
-        argc, argv, {"scenario", "address", "port-file", "feed", "web-root", "rate"},
+        argc, argv, {"scenario", "address", "port-file", "feed", "web-root", "rate", "max-rate"},
         {"allow-client-publish", "paused", "loop", "help", "live-feed"});
     if (args.flag("help")) {
       std::fputs(kUsage, stdout);

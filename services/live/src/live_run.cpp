@@ -97,8 +97,8 @@ class LiveRun::Impl {
       const std::lock_guard lock(view_mutex_);
       view_.on_grant(grant, wall_s());
     };
-    monitor_ = std::make_unique<runtime::RunMonitor>(options_.dds, options_.participants,
-                                                     std::move(callbacks));
+    monitor_ = std::make_unique<runtime::RunMonitor>(
+        options_.dds, options_.participants, std::move(callbacks), kObserverControlReaderProfile);
   }
 
   ~Impl() {

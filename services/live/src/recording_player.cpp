@@ -210,7 +210,8 @@ class RecordingPlayer::Impl {
         position_ns_ =
             std::min(position_ns_ + elapsed_ns * options_.rate, static_cast<double>(end_ns_));
       batch.clear();
-      while (cursor_ < messages_.size() && batch.size() < kMaxMessagesPerTick &&
+      // Paused, nothing goes (not even the samples at the playhead: they go on play).
+      while (!paused_ && cursor_ < messages_.size() && batch.size() < kMaxMessagesPerTick &&
              static_cast<double>(messages_[cursor_].time_ns) <= position_ns_) {
         const Message& m = messages_[cursor_++];
         batch.push_back({m.channel, m.time_ns, std::span(bytes_).subspan(m.offset, m.size)});

@@ -6,6 +6,7 @@
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -102,6 +103,9 @@ class WsSession final : public ClientSink, public std::enable_shared_from_this<W
   void run(http::request<http::string_body> request);
   void close(websocket::close_code code);
 
+  // From the I/O thread's flush timer: writes what the data queue holds.
+  void flush();
+
   void deliver(std::span<const OutgoingSample> samples) override;
   void deliver_time(std::uint64_t time_ns) override;
   void deliver_text(std::string text) override;
@@ -140,6 +144,10 @@ class WsSession final : public ClientSink, public std::enable_shared_from_this<W
   std::uint64_t sent_bytes_ = 0;
   std::uint64_t protocol_errors_ = 0;
   std::uint64_t refused_publishes_ = 0;
+  std::uint64_t decimated_ = 0;
+  std::int64_t min_interval_ns_ = 0;                    // from max_rate_hz
+  std::map<std::uint32_t, std::int64_t> last_sent_ns_;  // channel -> when its last sample went
+  std::int64_t last_time_frame_ns_ = 0;
   std::map<std::uint32_t, std::uint32_t> relay_of_client_channel_;  // client -> server channel
 };
 
@@ -159,6 +167,8 @@ WsSession::WsSession(tcp::socket&& socket, Shared& shared, std::uint64_t id)
       shared_(shared),
       id_(id),
       data_(shared.options.queue_frames, shared.options.queue_bytes) {
+  if (shared.options.max_rate_hz > 0)
+    min_interval_ns_ = static_cast<std::int64_t>(1e9 / shared.options.max_rate_hz);
   error_code ec;
   const auto remote = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
   peer_ = ec ? std::string("?") : endpoint_text(remote);
@@ -339,23 +349,46 @@ void WsSession::handle_binary(std::span<const std::uint8_t> frame) {
 void WsSession::deliver(std::span<const OutgoingSample> samples) {
   const std::lock_guard lock(mutex_);
   if (!open_ || ended_ || closing_) return;
-  bool queued = false;
+  const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::steady_clock::now().time_since_epoch())
+                                  .count();
   for (const auto& sample : samples) {
     const auto found = subscription_of_channel_.find(sample.channel_id);
     if (found == subscription_of_channel_.end()) continue;
+    if (min_interval_ns_ > 0) {
+      auto& last = last_sent_ns_[sample.channel_id];
+      if (last != 0 && now_ns - last < min_interval_ns_) {
+        ++decimated_;
+        continue;
+      }
+      last = now_ns;
+    }
     std::vector<std::uint8_t> frame;
     append_message_data(frame, found->second, sample.time_ns, sample.payload);
     data_.push(std::move(frame));
-    queued = true;
   }
-  if (queued) schedule_write_locked();
+  // Data goes out on the flush timer (every 20 ms, in one burst): waking the I/O thread and
+  // the viewer for every batch costs more than the bytes.
 }
 
 void WsSession::deliver_time(std::uint64_t time_ns) {
   const std::lock_guard lock(mutex_);
   if (!open_ || ended_ || closing_) return;
+  // Fifty time frames a second are plenty for a viewer's clock.
+  const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::steady_clock::now().time_since_epoch())
+                                  .count();
+  if (min_interval_ns_ > 0 && now_ns - last_time_frame_ns_ < 20'000'000) return;
+  last_time_frame_ns_ = now_ns;
   data_.push(time_frame(time_ns));
-  schedule_write_locked();
+}
+
+void WsSession::flush() {
+  {
+    const std::lock_guard lock(mutex_);
+    if (writing_ || write_posted_ || ended_ || (data_.empty() && control_.empty())) return;
+  }
+  write_next();
 }
 
 void WsSession::deliver_text(std::string text) {
@@ -375,6 +408,7 @@ nlohmann::json WsSession::stats() const {
           {"queued", data_.size()},
           {"queued_bytes", data_.bytes()},
           {"dropped", data_.dropped()},
+          {"decimated", decimated_},
           {"protocol_errors", protocol_errors_}};
 }
 
@@ -461,8 +495,8 @@ void WsSession::end(const std::string& why) {
     relay_of_client_channel_.clear();
   }
   for (const auto channel : relayed) shared_.hub.remove_channel(channel);
-  spdlog::info("live: client {} ({}) {}: {} messages sent, {} dropped", id_, peer_, why, sent,
-               dropped);
+  spdlog::info("live: client {} ({}) {}: {} messages sent, {} dropped (queue full)", id_, peer_,
+               why, sent, dropped);
   error_code ignored;
   beast::get_lowest_layer(ws_).socket().close(ignored);
 }
@@ -614,6 +648,7 @@ class LiveServer::Impl {
 
   void start() {
     do_accept();
+    schedule_flush();
     thread_ = std::thread([this] {
       try {
         io_.run();
@@ -629,6 +664,7 @@ class LiveServer::Impl {
     net::post(io_, [this] {
       error_code ignored;
       acceptor_.close(ignored);
+      flush_timer_.cancel();
       std::vector<std::shared_ptr<WsSession>> open;
       {
         const std::lock_guard lock(shared_.mutex);
@@ -646,6 +682,22 @@ class LiveServer::Impl {
   }
 
  private:
+  // Every 20 ms: each client's queued data in one burst.
+  void schedule_flush() {
+    flush_timer_.expires_after(std::chrono::milliseconds(20));
+    flush_timer_.async_wait([this](error_code ec) {
+      if (ec || shared_.stopping) return;
+      std::vector<std::shared_ptr<WsSession>> open;
+      {
+        const std::lock_guard lock(shared_.mutex);
+        for (auto& [id, weak] : shared_.sessions)
+          if (auto session = weak.lock()) open.push_back(session);
+      }
+      for (auto& session : open) session->flush();
+      schedule_flush();
+    });
+  }
+
   void do_accept() {
     acceptor_.async_accept(net::make_strand(io_), [this](error_code ec, tcp::socket socket) {
       if (ec) {
@@ -662,6 +714,7 @@ class LiveServer::Impl {
   net::io_context io_{1};
   Shared shared_;
   tcp::acceptor acceptor_;
+  net::steady_timer flush_timer_{io_};
   std::thread thread_;
 };
 

@@ -18,6 +18,9 @@ const PANELS = {
     { title: "Centre gap z", unit: "mm", scale: 1e3, columns: ["z_m"], labels: ["z"] },
     { title: "Pitch α and roll β", unit: "mrad", scale: 1e3, columns: ["alpha_rad", "beta_rad"], labels: ["α", "β"] },
   ],
+  "maglev::bogie::GapMeasurement": [
+    { title: "Measured gaps", unit: "mm", scale: 1e3, columns: ["gap_m[0]", "gap_m[1]", "gap_m[2]", "gap_m[3]"], labels: ["sensor 1", "sensor 2", "sensor 3", "sensor 4"] },
+  ],
   "maglev::bogie::CoilCurrent": [
     { title: "Coil currents", unit: "A", scale: 1, columns: ["current_a[0]", "current_a[1]", "current_a[2]", "current_a[3]"], labels: ["coil 1", "coil 2", "coil 3", "coil 4"] },
   ],

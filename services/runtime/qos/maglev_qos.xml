@@ -72,6 +72,23 @@
       </qos>
     </data_reader>
 
+    <!-- The same observers' view of the statuses and grants: best effort too (a reliable reader
+         would make every status writer repair and wait on acknowledgements for it), and
+         transient local, so what is already published reaches an observer that joins late. -->
+    <data_reader profile_name="maglev_observer_control_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>2</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
     <!-- Control (status, grants): the latest value per instance, kept for late joiners.
          Liveliness lets the clock notice a participant that died or hung. -->
     <data_writer profile_name="maglev_control_writer">

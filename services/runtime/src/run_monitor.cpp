@@ -14,19 +14,19 @@ using eprosima::fastrtps::types::ReturnCode_t;
 class RunMonitor::Impl final : public DataReaderListener {
  public:
   Impl(const deployment::DdsSettings& settings, const std::vector<std::string>& participants,
-       MonitorCallbacks callbacks)
+       MonitorCallbacks callbacks, const std::string& reader_profile)
       : run_id_(settings.run_id), callbacks_(std::move(callbacks)) {
     // A SUPER_CLIENT of a discovery server: it matches writers it has no peer endpoint of.
     dds_ = std::make_unique<DdsContext>("monitor", settings, DiscoveryRole::kSuperClient);
     const TypeSupport status_type(
         std::make_unique<control::ParticipantStatusPubSubType>().release());
     for (const auto& name : participants)
-      dds_->create_reader(dds_->topic(status_topic(name), status_type), kControlReaderProfile, this,
+      dds_->create_reader(dds_->topic(status_topic(name), status_type), reader_profile, this,
                           StatusMask::data_available());
     dds_->create_reader(
         dds_->topic(kGrantTopic,
                     TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
-        kControlReaderProfile, this, StatusMask::data_available());
+        reader_profile, this, StatusMask::data_available());
   }
   ~Impl() override { dds_.reset(); }
 
@@ -59,8 +59,9 @@ class RunMonitor::Impl final : public DataReaderListener {
 };
 
 RunMonitor::RunMonitor(const deployment::DdsSettings& settings,
-                       const std::vector<std::string>& participants, MonitorCallbacks callbacks)
-    : impl_(std::make_unique<Impl>(settings, participants, std::move(callbacks))) {}
+                       const std::vector<std::string>& participants, MonitorCallbacks callbacks,
+                       const std::string& reader_profile)
+    : impl_(std::make_unique<Impl>(settings, participants, std::move(callbacks), reader_profile)) {}
 
 RunMonitor::~RunMonitor() = default;
 

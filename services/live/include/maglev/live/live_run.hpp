@@ -25,6 +25,7 @@ namespace maglev::live {
 
 inline constexpr const char* kRunStateTopic = "maglev/live/run";
 inline constexpr const char* kObserverReaderProfile = "maglev_observer_reader";
+inline constexpr const char* kObserverControlReaderProfile = "maglev_observer_control_reader";
 
 // The JSON Schema of the run-state channel's messages.
 const std::string& run_state_schema();

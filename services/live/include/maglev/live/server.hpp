@@ -26,6 +26,11 @@ struct ServerOptions {
   std::filesystem::path web_root;     // the built-in page's files
   std::size_t queue_frames = 16384;   // per client
   std::size_t queue_bytes = 32u << 20;
+  // At most this many samples per second of each channel to each client (0: every sample). A
+  // run makes 10 000 samples per second and topic, more than a screen shows and, multiplied
+  // by the viewers, more than two cores can deliver without slowing the run; the ones left
+  // out are counted ("decimated"), evenly spread (the first of each batch goes).
+  double max_rate_hz = 200;
 };
 
 class LiveServer {

@@ -41,9 +41,12 @@ struct MonitorCallbacks {
 
 class RunMonitor {
  public:
-  // `participants`: every name of the run's plan (the status topics to watch).
+  // `participants`: every name of the run's plan (the status topics to watch). `reader_profile`:
+  // the QoS profile of its readers (maglev_control_reader; a viewer that must cost the run
+  // nothing uses a best-effort one).
   RunMonitor(const deployment::DdsSettings& settings, const std::vector<std::string>& participants,
-             MonitorCallbacks callbacks);
+             MonitorCallbacks callbacks,
+             const std::string& reader_profile = "maglev_control_reader");
   ~RunMonitor();
   RunMonitor(const RunMonitor&) = delete;
   RunMonitor& operator=(const RunMonitor&) = delete;
