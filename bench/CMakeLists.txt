@@ -13,3 +13,8 @@ set_tests_properties(bench_lockstep_smoke PROPERTIES LABELS bench TIMEOUT 300)
 add_subdirectory(mcap)
 add_subdirectory(maggy)
 add_subdirectory(rig)
+# The live server's cost (steps/s without and with --live and two viewers); Python + Node.
+add_test(NAME bench_live_smoke COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/live/live_cost.py --smoke
+  --domain 215)
+set_tests_properties(bench_live_smoke PROPERTIES LABELS bench TIMEOUT 300
+  ENVIRONMENT "MAGLEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")

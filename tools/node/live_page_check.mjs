@@ -5,7 +5,7 @@
 //
 //   node live_page_check.mjs (--url http://HOST:PORT/ | --port-file FILE) --screenshot FILE.png
 //        [--min-samples N] [--min-draws N] [--settle-ms MS] [--kill] [--timeout-s S]
-//        [--ready-file FILE]
+//        [--ready-file FILE] [--min-step K]
 //
 // --ready-file is written once the browser is up, before the page is opened: a caller can
 // start the run then (a browser can take seconds to start on a loaded machine).
@@ -15,7 +15,7 @@
 import { chromium } from "playwright-core";
 import { readFile, writeFile } from "node:fs/promises";
 
-const options = { minSamples: 500, minDraws: 6, settleMs: 0, kill: false, timeoutS: 120 };
+const options = { minSamples: 500, minDraws: 6, minStep: 0, settleMs: 0, kill: false, timeoutS: 120 };
 const argv = process.argv.slice(2);
 for (let i = 0; i < argv.length; ++i) {
   const next = () => argv[++i];
@@ -28,6 +28,7 @@ for (let i = 0; i < argv.length; ++i) {
     case "--settle-ms": options.settleMs = Number(next()); break;
     case "--kill": options.kill = true; break;
     case "--ready-file": options.readyFile = next(); break;
+    case "--min-step": options.minStep = Number(next()); break;
     case "--timeout-s": options.timeoutS = Number(next()); break;
     default: console.error(`unknown argument ${argv[i]}`); process.exit(2);
   }
@@ -68,9 +69,10 @@ try {
   const url = await pageUrl();  // the browser is up first: a short run is not over before it is
   await page.goto(url);
   await page.waitForFunction(
-    ([samples, draws]) => window.maglevLive && window.maglevLive.samples >= samples &&
-      window.maglevLive.draws >= draws && window.maglevLive.runStates > 0,
-    [options.minSamples, options.minDraws], { timeout: options.timeoutS * 1000, polling: 100 });
+    ([samples, draws, step]) => window.maglevLive && window.maglevLive.samples >= samples &&
+      window.maglevLive.draws >= draws && window.maglevLive.runStates > 0 &&
+      (window.maglevLive.lastRunState?.step ?? 0) >= step,
+    [options.minSamples, options.minDraws, options.minStep], { timeout: options.timeoutS * 1000, polling: 100 });
   if (options.settleMs > 0) await page.waitForTimeout(options.settleMs);
   const counters = await page.evaluate(() => ({ ...window.maglevLive }));
   if (options.screenshot) await page.screenshot({ path: options.screenshot, fullPage: true });
