@@ -53,3 +53,6 @@ maglev_warnings(maglev-fuzz-corpus)
 maglev_integration_test(integration_hostile_files integration/hostile_files_test.cpp)
 target_include_directories(integration_hostile_files PRIVATE ${CMAKE_SOURCE_DIR}/tests/fuzz)
 target_link_libraries(integration_hostile_files PRIVATE maglev_mcap)
+# Watching runs live: Foxglove's client and headless Chromium against real runs (Node packages
+# and Debian's chromium from scripts/setup). Serial: the browser and ten viewers load the cores.
+maglev_integration_test(integration_live integration/live_test.cpp RUN_SERIAL TRUE)

@@ -79,6 +79,18 @@ TEST(RigEmulator, FirmwareWatchdogZeroesTheDutiesAfterOneSecond) {
   EXPECT_EQ(emulator.report()["control"]["end_reason"], "firmware watchdog");
 }
 
+TEST(RigEmulator, AQuietLinkAfterZeroDutiesIsNotAWatchdogTrip) {
+  EmulatorOptions options;
+  options.watchdog_ns = 10'000'000;
+  RigEmulator emulator(options);
+  emulator.receive(rig::encode_command({200, 200, 200, 200}), 0);
+  for (int k = 0; k < 10; ++k) emulator.step();
+  emulator.receive(rig::encode_command({0, 0, 0, 0}), 0);  // the bridge zeroed, then went
+  for (int k = 0; k < 100; ++k) emulator.step();
+  EXPECT_EQ(emulator.report()["watchdog_trips"], 0);
+  EXPECT_EQ(emulator.report()["control"]["end_reason"], "zero command");
+}
+
 TEST(RigEmulator, HeldUntilTheFirstNonZeroCommandThenFallsWithoutControl) {
   EmulatorOptions options;
   options.initial_offset[0] = 1e-3;

@@ -106,7 +106,9 @@ std::vector<std::uint8_t> RigEmulator::step() {
   if (have_packet_ && !watchdog_tripped_ &&
       now_ns - last_valid_packet_ns_ >= options_.watchdog_ns) {
     watchdog_tripped_ = true;  // the firmware's last line: zero duties
-    ++watchdog_trips_;
+    // A trip counts when it had duties to cut: a link that went quiet after the zeros (a run
+    // that ended, its bridge gone) leaves nothing for the watchdog to do.
+    if (!all_zero(firmware_duties_)) ++watchdog_trips_;
     firmware_duties_ = {};
   }
   if (!released_ && options_.release_at_ns && now_ns >= *options_.release_at_ns) {

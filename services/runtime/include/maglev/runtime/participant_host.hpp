@@ -35,6 +35,8 @@ struct HostOptions {
   double liveliness_timeout_s = 1.0;  // silence after which the clock counts as lost
   // The run is recorded with batches: hand every published sample to the recorder.
   bool record_batches = false;
+  // Publish the batches for a live viewer too (maglev-run --live); nobody is waited for.
+  bool live_batches = false;
   bool real_time = false;  // steps paced by the wall clock; missing samples skipped, counted
 };
 

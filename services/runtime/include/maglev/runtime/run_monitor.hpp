@@ -18,6 +18,11 @@ struct MonitoredStatus {
   int state = 0;  // control::ParticipantState
   std::int64_t completed_step = -1;
   std::string detail;
+  // RUNNING: the task's live figures (JSON, e.g. the rig's pacing; "" if none); DONE: its
+  // partial summary.
+  std::string summary_json;
+  std::uint64_t digest = 0;
+  std::uint64_t samples_published = 0;
 };
 
 struct MonitoredGrant {
@@ -36,9 +41,12 @@ struct MonitorCallbacks {
 
 class RunMonitor {
  public:
-  // `participants`: every name of the run's plan (the status topics to watch).
+  // `participants`: every name of the run's plan (the status topics to watch). `reader_profile`:
+  // the QoS profile of its readers (maglev_control_reader; a viewer that must cost the run
+  // nothing uses a best-effort one).
   RunMonitor(const deployment::DdsSettings& settings, const std::vector<std::string>& participants,
-             MonitorCallbacks callbacks);
+             MonitorCallbacks callbacks,
+             const std::string& reader_profile = "maglev_control_reader");
   ~RunMonitor();
   RunMonitor(const RunMonitor&) = delete;
   RunMonitor& operator=(const RunMonitor&) = delete;
