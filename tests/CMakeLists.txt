@@ -44,3 +44,14 @@ maglev_integration_test(integration_reproduction integration/reproduction_test.c
 # Isolated launches, transport profiles, several hosts (network namespaces the test makes).
 maglev_integration_test(integration_deployment integration/deployment_test.cpp)
 target_sources(integration_deployment PRIVATE integration/test_hosts.cpp)
+
+# The docker/ deployment (docker/README.md): builds the image from this build and runs
+# docker/compose.yml (the bogie loop, then with a discovery server) and docker/compose.rig.yml
+# (against the rig emulator) on a real Docker daemon, starting one when none answers. Needs
+# root (skipped otherwise). Alone: the image build loads both cores and the rig run is real time.
+foreach(mode bogie rig)
+  add_test(NAME docker_compose_${mode}
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/docker/compose_test.sh ${mode} ${CMAKE_BINARY_DIR})
+  set_tests_properties(docker_compose_${mode} PROPERTIES LABELS "integration;docker"
+    TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endforeach()
