@@ -84,6 +84,11 @@ maglev_docker_daemon_start() {
 
 maglev_docker_daemon_stop() {
   if [ -n "$MAGLEV_DOCKERD_PID" ]; then
+    local containerd
+    containerd=$(cat /var/run/docker/containerd/containerd.pid 2>/dev/null || true)
+    if [ -n "$containerd" ] && [ "$(ps -o ppid= -p "$containerd" 2>/dev/null | tr -d ' ')" != "$MAGLEV_DOCKERD_PID" ]; then
+      containerd=  # not ours
+    fi
     kill -TERM "$MAGLEV_DOCKERD_PID" 2>/dev/null || true
     local waited=0
     while kill -0 "$MAGLEV_DOCKERD_PID" 2>/dev/null && ((waited < 60)); do
@@ -91,8 +96,10 @@ maglev_docker_daemon_stop() {
       waited=$((waited + 1))
     done
     if kill -0 "$MAGLEV_DOCKERD_PID" 2>/dev/null; then
-      echo "docker: dockerd did not stop within 30 s; killing it" >&2
+      echo "docker: dockerd did not stop within 30 s; killing it and its containerd" >&2
       kill -KILL "$MAGLEV_DOCKERD_PID" 2>/dev/null || true
+      # The containerd it started (a stopped dockerd stops it; a killed one does not).
+      [ -z "$containerd" ] || kill -TERM "$containerd" 2>/dev/null || true
     fi
     wait "$MAGLEV_DOCKERD_PID" 2>/dev/null || true
     echo "docker: stopped dockerd (pid $MAGLEV_DOCKERD_PID)"
