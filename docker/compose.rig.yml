@@ -32,6 +32,13 @@ x-maglev: &maglev
     design:
       condition: service_completed_successfully
 
+# The others start once the bridge has: without its device, nothing else starts.
+x-after-bridge: &after-bridge
+  design:
+    condition: service_completed_successfully
+  bridge:
+    condition: service_started
+
 services:
   # The controller's design (the scenario's design_file, out/maggy_rig.design.json): a first
   # safe run has low gains (--r 300, README "Attaching the rig" step 3).
@@ -44,6 +51,7 @@ services:
 
   clock:
     <<: *maglev
+    depends_on: *after-bridge
     command: >-
       maglev-run scenarios/${MAGLEV_RIG_SCENARIO:-maggy_rig.pbtxt} --here clock
       --session ${MAGLEV_SESSION} --record out/${MAGLEV_RIG_RECORDING:-rig.mcap}
@@ -53,7 +61,7 @@ services:
   # The serial device at the path the scenario names (device: "/dev/ttyACM0"), bind-mounted:
   # the device cgroup rules open USB CDC ACM (/dev/ttyACM*, the Teensy) and USB serial adapters
   # (/dev/ttyUSB*); a pseudo-terminal (the emulator) needs none. A missing device is an error
-  # before anything starts (not an empty folder made in its place). `devices:` cannot carry a
+  # before the run starts (not an empty folder made in its place). `devices:` cannot carry a
   # pseudo-terminal: its copy of the node, outside devpts, opens with EIO.
   bridge:
     <<: *maglev
@@ -73,6 +81,7 @@ services:
 
   controller:
     <<: *maglev
+    depends_on: *after-bridge
     command: >-
       maglev-run scenarios/${MAGLEV_RIG_SCENARIO:-maggy_rig.pbtxt} --here controller
       --session ${MAGLEV_SESSION} --record out/${MAGLEV_RIG_RECORDING:-rig.mcap}
@@ -80,6 +89,7 @@ services:
 
   recorder:
     <<: *maglev
+    depends_on: *after-bridge
     command: >-
       maglev-run scenarios/${MAGLEV_RIG_SCENARIO:-maggy_rig.pbtxt} --here recorder
       --session ${MAGLEV_SESSION} --record out/${MAGLEV_RIG_RECORDING:-rig.mcap}
