@@ -56,3 +56,13 @@ target_link_libraries(integration_hostile_files PRIVATE maglev_mcap)
 # Watching runs live: Foxglove's client and headless Chromium against real runs (Node packages
 # and Debian's chromium from scripts/setup). Serial: the browser and ten viewers load the cores.
 maglev_integration_test(integration_live integration/live_test.cpp RUN_SERIAL TRUE)
+# The docker/ deployment (docker/README.md): builds the image from this build and runs
+# docker/compose.yml (the bogie loop, then with a discovery server) and docker/compose.rig.yml
+# (against the rig emulator) on a real Docker daemon, starting one when none answers. Needs
+# root (skipped otherwise). Alone: the image build loads both cores and the rig run is real time.
+foreach(mode bogie rig)
+  add_test(NAME docker_compose_${mode}
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/docker/compose_test.sh ${mode} ${CMAKE_BINARY_DIR})
+  set_tests_properties(docker_compose_${mode} PROPERTIES LABELS "integration;docker"
+    TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endforeach()
