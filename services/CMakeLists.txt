@@ -24,7 +24,8 @@ add_custom_target(maglev_version_source
   BYPRODUCTS ${MAGLEV_VERSION_SOURCE}
   COMMENT "Version from git describe" VERBATIM)
 maglev_library(maglev_runtime ${CMAKE_CURRENT_SOURCE_DIR}/runtime
-  DEPS maglev_core maglev_deployment maglev_idl spdlog::spdlog fastrtps fastcdr Threads::Threads)
+  DEPS maglev_core maglev_deployment maglev_security maglev_idl spdlog::spdlog fastrtps fastcdr
+  Threads::Threads)
 target_sources(maglev_runtime PRIVATE ${MAGLEV_EMBEDDED_IDL} ${MAGLEV_VERSION_SOURCE})
 add_dependencies(maglev_runtime maglev_version_source)
 target_compile_definitions(maglev_runtime PRIVATE MAGLEV_SOURCE_QOS_FILE="${MAGLEV_QOS_SOURCE}")

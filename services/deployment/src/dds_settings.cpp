@@ -144,6 +144,10 @@ void check_dds_settings(const DdsSettings& settings) {
     return;
   }
   resolve_interfaces(settings.interfaces);
+  if (settings.transport == TransportProfile::kDiscoveryServer && !settings.security_dir.empty())
+    throw std::invalid_argument(
+        "DDS-Security with transport discovery-server: Fast DDS 2.9.1 has no secure discovery "
+        "server; use transport lan or peers with --security");
   if (settings.transport == TransportProfile::kDiscoveryServer &&
       settings.discovery_servers.empty())
     throw std::invalid_argument("transport discovery-server needs a server address");

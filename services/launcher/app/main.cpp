@@ -42,6 +42,8 @@
 #include "maglev/runtime/process.hpp"
 #include "maglev/runtime/run_monitor.hpp"
 #include "maglev/scenario/scenario.hpp"
+#include "maglev/security/access_policy.hpp"
+#include "maglev/security/check.hpp"
 #include "maglev_common.h"
 #include "progress_line.hpp"
 #include "supervisor.hpp"
@@ -161,6 +163,17 @@ int run_fused(const runtime::CommandLine& args, const scenario::LoadedScenario& 
   return ExitCode::kExitOk;
 }
 
+// With DDS-Security, every identity this host is about to start is checked first: a missing,
+// expired or tampered file stops the launch before any process starts, naming the file.
+void check_security_here(const launcher::LaunchPlan& launch, const std::filesystem::path& dir,
+                         bool live_here) {
+  std::vector<std::string> identities;
+  for (const auto& command : launch.participants) identities.push_back(command.name);
+  if (launch.clock) identities.emplace_back(security::kClockIdentity);
+  if (!launch.clock || live_here) identities.emplace_back(security::kObserverIdentity);
+  for (const auto& identity : identities) security::check_security_files(dir, identity);
+}
+
 int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScenario& loaded,
                     participant::RunSettings settings, double progress_interval,
                     const std::optional<std::string>& live_address) {
@@ -194,6 +207,9 @@ int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScen
     if (launch.clock) std::printf("%s\n", launcher::shell_line(*launch.clock).c_str());
     return ExitCode::kExitOk;
   }
+
+  if (!settings.dds.security_dir.empty())
+    check_security_here(launch, settings.dds.security_dir, live_address.has_value());
 
   launcher::SuperviseOptions supervise;
   supervise.services = launch.services;

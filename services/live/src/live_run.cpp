@@ -16,6 +16,7 @@
 #include "maglev/runtime/embedded_idl.hpp"
 #include "maglev/runtime/raw_cdr_type.hpp"
 #include "maglev/runtime/run_monitor.hpp"
+#include "maglev/security/access_policy.hpp"
 #include "maglev_commonPubSubTypes.h"
 
 namespace maglev::live {
@@ -172,8 +173,8 @@ class LiveRun::Impl {
 
   void connect_readers() {
     // A SUPER_CLIENT of a discovery server: it must learn every topic of the run.
-    dds_ = std::make_unique<runtime::DdsContext>("live", options_.dds,
-                                                 runtime::DiscoveryRole::kSuperClient);
+    dds_ = std::make_unique<runtime::DdsContext>(
+        "live", options_.dds, runtime::DiscoveryRole::kSuperClient, security::kObserverIdentity);
     connected_at_ = SteadyClock::now();
     if (options_.feed == Feed::kTopics) {
       for (const auto& [producer, topics] : producer_topics_) read_topics_of(producer);

@@ -18,6 +18,9 @@
 #include <set>
 #include <stdexcept>
 
+#include "maglev/security/check.hpp"
+#include "maglev/security/fastdds_properties.hpp"
+
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
@@ -34,6 +37,15 @@ using namespace maglev::deployment;
 // Fast DDS probes participant ids 0..N-1 at each unicast peer (its default N is 4): enough for
 // the processes of a run on one host, with room for a second launch.
 constexpr std::uint32_t kPeerParticipantIds = 32;
+
+// DDS-Security: fail closed — the identity's files are checked (check_security_files throws
+// naming the file and what is wrong) before the builtin plugins are given them.
+void apply_security(DomainParticipantQos& qos, const std::filesystem::path& dir,
+                    const std::string& identity) {
+  const auto files = security::check_security_files(dir, identity);
+  for (const auto& [name, value] : security::fastdds_security_properties(files))
+    qos.properties().properties().emplace_back(name, value);
+}
 
 rtps::Locator_t udp_locator(const std::string& address, std::uint16_t port) {
   rtps::Locator_t locator;
@@ -174,7 +186,7 @@ std::vector<std::string> DdsContext::matched_writer_participants(const DataReade
 }
 
 DdsContext::DdsContext(const std::string& participant_name, const DdsSettings& settings,
-                       DiscoveryRole role)
+                       DiscoveryRole role, const std::string& security_identity)
     : matches_(std::make_unique<Matches>()) {
   const auto& qos_file = settings.qos_file;
   load_profiles_once(qos_file);
@@ -186,6 +198,9 @@ DdsContext::DdsContext(const std::string& participant_name, const DdsSettings& s
                              " has no participant profile 'maglev_participant'");
   participant_qos.name(participant_name);
   apply_transport(participant_qos, settings, role);
+  if (!settings.security_dir.empty())
+    apply_security(participant_qos, settings.security_dir,
+                   security_identity.empty() ? participant_name : security_identity);
   participant_ = factory->create_participant(
       static_cast<DomainId_t>(settings.domain_id), participant_qos, matches_.get(),
       StatusMask::publication_matched() << StatusMask::subscription_matched());

@@ -17,7 +17,8 @@ class RunMonitor::Impl final : public DataReaderListener {
        MonitorCallbacks callbacks, const std::string& reader_profile)
       : run_id_(settings.run_id), callbacks_(std::move(callbacks)) {
     // A SUPER_CLIENT of a discovery server: it matches writers it has no peer endpoint of.
-    dds_ = std::make_unique<DdsContext>("monitor", settings, DiscoveryRole::kSuperClient);
+    dds_ =
+        std::make_unique<DdsContext>("monitor", settings, DiscoveryRole::kSuperClient, "observer");
     const TypeSupport status_type(
         std::make_unique<control::ParticipantStatusPubSubType>().release());
     for (const auto& name : participants)

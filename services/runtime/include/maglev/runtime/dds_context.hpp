@@ -1,6 +1,7 @@
 #pragma once
 // Owns one process's DDS entities: the participant (from the shipped XML profile, with the
-// transports and discovery of the run's DdsSettings), one publisher and one subscriber in the
+// transports and discovery of the run's DdsSettings, and DDS-Security when it names a lab's
+// security directory), one publisher and one subscriber in the
 // run's partition, and every topic. Deletes them all, in reverse order, when it goes.
 // Listeners passed in must outlive the context.
 
@@ -39,8 +40,13 @@ inline constexpr const char* kControlReaderProfile = "maglev_control_reader";
 
 class DdsContext {
  public:
+  // With settings.security_dir set, the participant authenticates as `security_identity`
+  // ("" = its own name; observers such as the monitor and the live server use "observer"):
+  // its files are checked first, and a missing or bad one throws security::SecurityError
+  // naming the file, before anything joins the domain.
   DdsContext(const std::string& participant_name, const DdsSettings& settings,
-             DiscoveryRole role = DiscoveryRole::kClient);
+             DiscoveryRole role = DiscoveryRole::kClient,
+             const std::string& security_identity = {});
   ~DdsContext();
   DdsContext(const DdsContext&) = delete;
   DdsContext& operator=(const DdsContext&) = delete;
