@@ -66,3 +66,9 @@ foreach(mode bogie rig)
   set_tests_properties(docker_compose_${mode} PROPERTIES LABELS "integration;docker"
     TIMEOUT 1200 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
+# DDS-Security on real runs, and intruders as processes of their own (maglev-test-intruder).
+add_executable(maglev-test-intruder integration/intruder_main.cpp)
+target_link_libraries(maglev-test-intruder PRIVATE maglev_runtime maglev_idl nlohmann_json::nlohmann_json)
+maglev_warnings(maglev-test-intruder)
+maglev_integration_test(integration_security integration/security_test.cpp)
+add_dependencies(integration_security maglev-test-intruder)

@@ -2,7 +2,8 @@
 // that answers it leaving on the line (bridge → DDS → controller → DDS → bridge), with
 // maglev-rig-emulator standing in for the rig. docs/benchmarks.md, "Rig in the loop".
 //
-//   maglev-bench-rig [--cycles N] [--record] [--json FILE] [--domain N] [--smoke]
+//   maglev-bench-rig [--cycles N] [--record] [--security] [--json FILE] [--domain N] [--smoke]
+//   (--security: a lab made for the run, every process authenticated, commands encrypted)
 //
 // One real-time run of scenarios/maggy_rig_emulated.pbtxt (bridge + the 1 kHz LQR/Kalman
 // controller + clock) lasting N command cycles (one per 1 ms burst), against the emulator on a
@@ -48,7 +49,8 @@ void print_latency(const char* what, const nlohmann::json& h) {
 
 int main(int argc, char** argv) {
   try {
-    const runtime::CommandLine args(argc, argv, {"cycles", "json", "domain"}, {"smoke", "record"});
+    const runtime::CommandLine args(argc, argv, {"cycles", "json", "domain"},
+                                    {"smoke", "record", "security"});
     runtime::setup_logging("warn");
     const bool smoke = args.flag("smoke");
     const auto cycles = args.integer("cycles").value_or(smoke ? 300 : 10000);
@@ -81,6 +83,15 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(25));
     std::vector<std::string> extra;
     if (args.flag("record")) extra = {"--record", (dir / "rig.mcap").string()};
+    if (args.flag("security")) {
+      // A lab of its own for this scenario, made as a lab would (maglev-security init).
+      const auto scenario_file = (dir / "rig.pbtxt").string();
+      const auto lab = (dir / "lab").string();
+      std::ofstream(scenario_file) << text;
+      bench::run_to_end("maglev-security",
+                        {exe("maglev-security"), "init", lab, "--scenario", scenario_file});
+      extra.insert(extra.end(), {"--security", lab});
+    }
     const nlohmann::json summary = bench::run_scenario(text, "rig", false, domain, extra);
     emulator.send_signal(SIGINT);
     int status = 0;
@@ -95,9 +106,11 @@ int main(int argc, char** argv) {
 
     const auto& rig = summary["metrics"]["rig"].begin().value();
     const auto& parts = rig["command_latency_parts"];
-    std::printf("maglev-bench-rig: %lld command cycles against maglev-rig-emulator (%u cores)%s\n",
-                static_cast<long long>(cycles), std::thread::hardware_concurrency(),
-                args.flag("record") ? ", recorder on" : "");
+    std::printf(
+        "maglev-bench-rig: %lld command cycles against maglev-rig-emulator (%u cores)%s%s\n",
+        static_cast<long long>(cycles), std::thread::hardware_concurrency(),
+        args.flag("record") ? ", recorder on" : "",
+        args.flag("security") ? ", DDS-Security on" : "");
     print_latency("record in -> command packet out", rig["command_latency"]);
     print_latency("  record in -> its field sample written", parts["record_to_field_written"]);
     print_latency("  field written -> command received",
@@ -122,8 +135,13 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(rig["clamped_commands"].get<std::uint64_t>()),
         static_cast<unsigned long long>(rig["command_timeouts"].get<std::uint64_t>()));
     if (const auto path = args.value("json")) {
-      std::ofstream(*path)
-          << nlohmann::json{{"cycles", cycles}, {"rig", rig}, {"emulator", report}}.dump(2) << "\n";
+      std::ofstream(*path) << nlohmann::json{{"cycles", cycles},
+                                             {"rig", rig},
+                                             {"emulator", report},
+                                             {"ready_after_s",
+                                              summary.value("ready_after_s", -1.0)}}
+                                  .dump(2)
+                           << "\n";
     }
     std::filesystem::remove_all(dir);
     // The smoke run checks that the loop closes, not how fast: every cycle got its command.

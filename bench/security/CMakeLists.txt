@@ -8,3 +8,8 @@ target_compile_definitions(maglev-bench-security PRIVATE MAGLEV_SOURCE_DIR="${CM
 maglev_warnings(maglev-bench-security)
 add_test(NAME bench_security_smoke COMMAND maglev-bench-security --smoke --domain 214)
 set_tests_properties(bench_security_smoke PROPERTIES LABELS bench TIMEOUT 300)
+# What security costs whole runs (steps/s, rig loop p50/p99, time to READY); Python harness.
+add_test(NAME bench_secured_runs_smoke COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_runs.py
+  --smoke --domain 217)
+set_tests_properties(bench_secured_runs_smoke PROPERTIES LABELS bench TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "MAGLEV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")

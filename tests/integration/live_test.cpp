@@ -32,32 +32,6 @@ fs::path node_tool(const std::string& name) {
   return tools / name;
 }
 
-// A command run on a thread of its own, for what runs beside the run under test.
-class Background {
- public:
-  explicit Background(std::vector<std::string> argv, seconds timeout = seconds(240))
-      : thread_([this, argv = std::move(argv), timeout] {
-          result_ = run_command(argv, timeout, [this](int pid, double) {
-            pid_ = pid;
-            if (interrupt_) kill(pid, SIGINT);
-          });
-        }) {}
-  ~Background() {
-    if (thread_.joinable()) thread_.join();
-  }
-  void interrupt() { interrupt_ = true; }
-  const CommandResult& wait() {
-    if (thread_.joinable()) thread_.join();
-    return result_;
-  }
-
- private:
-  CommandResult result_;
-  std::atomic<bool> interrupt_{false};
-  std::atomic<int> pid_{0};
-  std::thread thread_;
-};
-
 std::string digest_of(const fs::path& summary) {
   return read_json(summary)["digest"];
 }

@@ -2,18 +2,20 @@
 // Runs real maglev executables for the integration tests: scenario variants in temp files,
 // commands with a timeout, their output captured, and the summary JSON they write.
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <functional>
-#include <string>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
 
 namespace maglev::testing {
 
 struct CommandResult {
-  int exit_code = -1;      // -1 when killed by a signal
+  int exit_code = -1;  // -1 when killed by a signal
   int term_signal = 0;
   bool timed_out = false;
   std::string out;
@@ -45,6 +47,34 @@ CommandResult run_command(const std::vector<std::string>& argv, std::chrono::sec
                           const std::function<void(int pid, double elapsed_s)>& while_running = {});
 
 nlohmann::json read_json(const std::filesystem::path& path);
+
+// A command run on a thread of its own, for what runs beside the run under test; interrupt()
+// sends it SIGINT.
+class Background {
+ public:
+  explicit Background(std::vector<std::string> argv,
+                      std::chrono::seconds timeout = std::chrono::seconds(240))
+      : thread_([this, argv = std::move(argv), timeout] {
+          result_ = run_command(argv, timeout, [this](int pid, double) {
+            pid_ = pid;
+            if (interrupt_) kill(pid, SIGINT);
+          });
+        }) {}
+  ~Background() {
+    if (thread_.joinable()) thread_.join();
+  }
+  void interrupt() { interrupt_ = true; }
+  const CommandResult& wait() {
+    if (thread_.joinable()) thread_.join();
+    return result_;
+  }
+
+ private:
+  CommandResult result_;
+  std::atomic<bool> interrupt_{false};
+  std::atomic<int> pid_{0};
+  std::thread thread_;
+};
 
 // Every process whose command line contains all of `needles` (whole argv words).
 std::vector<int> find_processes(const std::vector<std::string>& needles);

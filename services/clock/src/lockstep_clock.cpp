@@ -288,7 +288,8 @@ int Clock::run(nlohmann::json& result) {
             {"run_id", options_.dds.run_id},
             {"steps", options_.final_step + 1},
             {"sim_time_s", static_cast<double>(options_.final_step + 1) *
-                               static_cast<double>(options_.base_step_ns) * 1e-9}};
+                               static_cast<double>(options_.base_step_ns) * 1e-9},
+            {"started", false}};  // true once step 0 was granted: nothing ran before
   const auto started = SteadyClock::now();
   std::unique_lock lock(mutex_);
   // 1. Everyone connected.
@@ -336,6 +337,8 @@ int Clock::run(nlohmann::json& result) {
   }
   spdlog::info("all {} participants connected after {:.2f} s; running {} steps", table_.size(),
                seconds_since(started), options_.final_step + 1);
+  result["started"] = true;
+  result["ready_after_s"] = seconds_since(started);
 
   // 2. Run.
   const auto run_started = SteadyClock::now();

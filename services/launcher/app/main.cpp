@@ -174,9 +174,12 @@ void check_security_here(const launcher::LaunchPlan& launch, const std::filesyst
   for (const auto& identity : identities) security::check_security_files(dir, identity);
 }
 
+// A distributed launch that fails before step 0 was granted leaves no sample anywhere:
+// `never_started` says so, for the one relaunch of a secured run (see run()).
 int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScenario& loaded,
                     participant::RunSettings settings, double progress_interval,
-                    const std::optional<std::string>& live_address) {
+                    const std::optional<std::string>& live_address, bool& never_started) {
+  never_started = false;
   launcher::LaunchRequest request;
   request.scenario = std::filesystem::absolute(args.positional()[0]);
   if (!args.values("here").empty())
@@ -252,6 +255,8 @@ int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScen
     std::filesystem::remove(supervise.result_file);
   }
   if (outcome.exit_code != ExitCode::kExitOk) {
+    never_started = clock_result && !clock_result->value("started", true) &&
+                    outcome.exit_code != ExitCode::kExitInterrupted && !runtime::stop_requested();
     spdlog::error("run failed: {}", outcome.message);
     if (const auto path = args.value("summary-json")) {
       nlohmann::json failed =
@@ -304,7 +309,17 @@ int run(int argc, char** argv) {
       throw runtime::UsageError("--live-max-rate: expected samples per second >= 0");
   }
   if (args.flag("fused")) return run_fused(args, loaded, settings, progress_interval);
-  return run_distributed(args, loaded, settings, progress_interval, live.address);
+  // Fast DDS 2.9.1 with DDS-Security now and then never matches one pair of endpoints after
+  // their participants authenticated (measured: 1 launch in 16 on one host, nothing logged).
+  // Such a launch fails before step 0 with no sample written, so a launch whose processes are
+  // all on this host (no --here) is made once more.
+  const bool may_relaunch = !settings.dds.security_dir.empty() && args.values("here").empty();
+  bool never_started = false;
+  const int code =
+      run_distributed(args, loaded, settings, progress_interval, live.address, never_started);
+  if (code == ExitCode::kExitOk || !never_started || !may_relaunch) return code;
+  spdlog::warn("the secured launch never started (see above): launching once more");
+  return run_distributed(args, loaded, settings, progress_interval, live.address, never_started);
 }
 
 }  // namespace
