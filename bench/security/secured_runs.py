@@ -23,10 +23,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BIN = os.environ.get("MAGLEV_BIN_DIR", os.path.join(ROOT, "build", "bin"))
 
 
-def run(argv, what):
+def run(argv, what, allowed=(0,)):
     r = subprocess.run(argv, capture_output=True, text=True, timeout=600)
-    if r.returncode != 0:
-        sys.exit(f"secured_runs: {what} failed (exit {r.returncode}):\n{r.stderr[-3000:]}")
+    if r.returncode not in allowed:
+        sys.exit(f"secured_runs: {what} failed (exit {r.returncode}):\n{r.stdout[-2000:]}"
+                 f"{r.stderr[-3000:]}")
     return r
 
 
@@ -66,12 +67,14 @@ def rig(tmp, args, secured):
         argv.append("--security")
     if args.smoke:
         argv.append("--smoke")
-    run(argv, "maglev-bench-rig")
+    # Exit 1 with its report written: the magnet dropped (said below), the figures stand.
+    run(argv, "maglev-bench-rig", allowed=(0, 1) if not args.smoke else (0,))
     report = json.load(open(out))
     latency = report["rig"]["command_latency"]
     return {"p50_us": latency["p50_us"], "p99_us": latency["p99_us"],
             "ready_after_s": report["ready_after_s"],
-            "tick_p99_us": report["emulator"]["tick_lateness"]["p99_us"]}
+            "tick_p99_us": report["emulator"]["tick_lateness"]["p99_us"],
+            "held": not report["emulator"]["control"]["dropped_while_controlled"]}
 
 
 def main():
@@ -96,7 +99,8 @@ def main():
         for label, r in (("without security", rig_plain), ("with security", rig_secured)):
             print(f"  rig loop     {label:17s} record -> command p50 {r['p50_us']:7.1f} us  p99 "
                   f"{r['p99_us']:8.1f} us   READY after {r['ready_after_s']:.2f} s   "
-                  f"(emulator ticks p99 {r['tick_p99_us']:.0f} us late)")
+                  f"(emulator ticks p99 {r['tick_p99_us']:.0f} us late)"
+                  f"{'' if r['held'] else '   magnet DROPPED'}")
 
 
 if __name__ == "__main__":

@@ -119,6 +119,7 @@ void LockstepSession::on_grant(std::int64_t through, bool complete, bool abort,
     return;
   }
   if (ended_locked() || through < 0) return;  // through < 0: the clock's heartbeat before step 0
+  step_zero_granted_ = true;
   try {
     task_.grant_through(through);
   } catch (const std::exception& error) {
@@ -306,7 +307,11 @@ int LockstepSession::run() {
       return kExitInterrupted;
     }
     const double idle_s = seconds_since(last_activity_);
-    const double limit_s = options_.stall_timeout_s + (task_.finished() ? 10.0 : 5.0);
+    // Before step 0 the clock is still waiting for others (its ready timeout decides, and its
+    // heartbeats say it is alive): a READY participant waits as long as the clock would.
+    const double limit_s = !step_zero_granted_
+                               ? options_.ready_timeout_s + 10.0
+                               : options_.stall_timeout_s + (task_.finished() ? 10.0 : 5.0);
     if (idle_s > limit_s) {
       const std::string waiting =
           task_.finished() ? "the clock to end the run" : task_.waiting_for();

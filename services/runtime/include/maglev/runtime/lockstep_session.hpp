@@ -122,6 +122,7 @@ class LockstepSession {
   control::ParticipantStatus last_status_;
   bool status_sent_ = false;
   std::chrono::steady_clock::time_point last_status_sent_;
+  bool step_zero_granted_ = false;  // before it, the clock's ready timeout is the limit
   bool clock_heard_ = false;
   bool clock_lost_ = false;
   bool clock_gone_ = false;  // its DDS writer went away (the verdict comes a moment later)
