@@ -248,6 +248,28 @@ TEST_F(MultiHost, ThreeHostsWithADiscoveryServerGiveTheOneHostDigest) {
   EXPECT_EQ(find_processes({"fast-discovery-server", "-l", hosts.address("c")}).size(), 0u);
 }
 
+// What the README recommends for a secured lab: unicast peers (no discovery server in 2.9.1).
+TEST_F(MultiHost, ThreeHostsSecuredWithUnicastPeersGiveTheOneHostDigest) {
+  TempDir dir;
+  const auto file = damped(dir, "0.5");
+  const std::string solo = fused_digest(file, dir);
+  const auto lab = dir.path("lab");
+  const auto init = run_command(
+      {(bin_dir() / "maglev-security").string(), "init", lab.string(), "--scenario", file},
+      seconds(120));
+  ASSERT_EQ(init.exit_code, 0) << init.err;
+  TestHosts hosts({"a", "b", "c"});
+  const auto run = run_on_three_hosts(
+      hosts, file, test_domain(5),
+      {"--transport", "peers", "--peer", hosts.address("a"), "--peer", hosts.address("b"), "--peer",
+       hosts.address("c"), "--security", lab.string()},
+      dir);
+  ASSERT_EQ(run.clock_host.exit_code, 0) << run.clock_host.err;
+  ASSERT_EQ(run.plant_host.exit_code, 0) << run.plant_host.err;
+  ASSERT_EQ(run.controller_host.exit_code, 0) << run.controller_host.err;
+  EXPECT_EQ(read_json(dir.path("summary.json"))["digest"], solo);
+}
+
 TEST_F(MultiHost, ACutLinkStopsTheRunNamingWhoWasLost) {
   TempDir dir;
   const auto file = damped(dir, "3.0");
