@@ -93,8 +93,8 @@ TEST(Live, FoxgloveClientSeesTheRunsSamplesAsRecorded) {
     ASSERT_TRUE(t.is_object()) << report.dump();
     EXPECT_EQ(t["mismatched"], 0) << t.dump();
     EXPECT_EQ(t["matched"], t["received"]);
-    // Connected before the run, it misses at most the first batches (its readers are made
-    // once everyone is READY).
+    // Connected before the run, it misses at most the first batches (the server's readers
+    // join when it starts, and may match after the run's first batches).
     EXPECT_GE(t["matched"].get<int>() * 2, t["recorded"].get<int>()) << t.dump();
     EXPECT_EQ(
         t["last_step"].get<int>() +

@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include "maglev/core/topics.hpp"
@@ -108,14 +109,18 @@ class LiveRun::Impl {
   }
 
   void tick() {
-    bool connect = false;
+    // The readers join at once, before the run starts: their discovery then costs the run
+    // nothing (a foreign reader does not count towards anyone's readiness), and they see the
+    // run from step 0.
+    if (dds_ == nullptr) connect_readers();
+    bool ready = false;
     {
       const std::lock_guard lock(view_mutex_);
-      connect = dds_ == nullptr && view_.all_ready();
+      ready = view_.all_ready();
     }
-    if (connect) connect_readers();
-    if (dds_ != nullptr && options_.feed == Feed::kAuto && !fallback_checked_ &&
-        SteadyClock::now() - connected_at_ > std::chrono::seconds(2))
+    if (ready && !ready_seen_at_) ready_seen_at_ = SteadyClock::now();
+    if (options_.feed == Feed::kAuto && !fallback_checked_ && ready_seen_at_ &&
+        SteadyClock::now() - *ready_seen_at_ > std::chrono::seconds(2))
       fall_back_to_topics();
     if (SteadyClock::now() >= next_state_) {
       next_state_ = SteadyClock::now() + std::chrono::milliseconds(200);
@@ -175,7 +180,6 @@ class LiveRun::Impl {
     // A SUPER_CLIENT of a discovery server: it must learn every topic of the run.
     dds_ = std::make_unique<runtime::DdsContext>(
         "live", options_.dds, runtime::DiscoveryRole::kSuperClient, security::kObserverIdentity);
-    connected_at_ = SteadyClock::now();
     if (options_.feed == Feed::kTopics) {
       for (const auto& [producer, topics] : producer_topics_) read_topics_of(producer);
     } else {
@@ -184,7 +188,7 @@ class LiveRun::Impl {
                       TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
           kObserverReaderProfile, &batch_listener_, StatusMask::data_available());
     }
-    spdlog::info("live: every participant is ready; reading the run's samples ({})",
+    spdlog::info("live: reading the run's samples ({})",
                  options_.feed == Feed::kTopics ? "one reader per topic" : "sample batches");
   }
 
@@ -334,7 +338,7 @@ class LiveRun::Impl {
 
   BatchListener batch_listener_{*this};
   std::vector<std::unique_ptr<TopicListener>> topic_listeners_;
-  SteadyClock::time_point connected_at_{};
+  std::optional<SteadyClock::time_point> ready_seen_at_;  // when every participant was READY
   bool fallback_checked_ = false;
   std::unique_ptr<runtime::RunMonitor> monitor_;
   std::unique_ptr<runtime::DdsContext> dds_;
