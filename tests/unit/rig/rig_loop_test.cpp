@@ -1,9 +1,9 @@
 // The controller against the emulated rig without a clock or DDS: the firmware's timing (a
 // burst of 5 records every 1 ms, a command applied at the next sample after it arrives) with
-// a chosen command latency, to see what the rig's protocol costs the control loop.
+// a chosen command latency: what the rig's protocol costs the control loop, as assertions
+// (held within a design's latency tolerance, dropped beyond it).
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <map>
 
 #include "maglev/maggy/maggy_parameters.hpp"
@@ -66,36 +66,40 @@ LoopOutcome run_loop(const maggy_controller::ControllerDesign& design, double la
           report["control"]["final_lateral_mm"].get<double>()};
 }
 
-TEST(RigLoop, WhatTheBurstsAndTheLatencyCostTheController) {
-  const auto params = maggy::maggy_v2_parameters();
-  for (const std::uint32_t delay : {0U, 2U, 5U}) {
-    maggy_controller::DesignOptions options;
-    options.compute_delay_samples = 0;
-    (void)delay;
-    const auto design = maggy_controller::design_controller(params, {}, options);
-    for (const double latency : {20.0, 100.0, 200.0, 400.0, 800.0}) {
-      const LoopOutcome o = run_loop(design, latency, 20.0, 1.5);
-      std::printf("latency %4.0f µs: %s after %.2f s, peak lateral %.2f mm, final %.3f mm\n",
-                  latency, o.dropped ? "DROPPED" : "held", o.controlled_s, o.peak_lateral_mm,
-                  o.final_lateral_mm);
-      const LoopOutcome single = run_loop(design, latency, 0.0, 1.5, false);
-      std::printf("   no bursts: %s after %.2f s, peak lateral %.2f mm, final %.3f mm\n",
-                  single.dropped ? "DROPPED" : "held", single.controlled_s, single.peak_lateral_mm,
-                  single.final_lateral_mm);
-    }
-    break;
-  }
+// Deterministic (emulated time only): what docs/benchmarks.md cites for the rig loop.
+// The 1 kHz design, commanding on each burst's last record, holds the magnet up to 1.2 ms of
+// command latency and drops it at 1.6 ms: its latency tolerance.
+TEST(RigLoop, TheOneKilohertzDesignHoldsUpToItsLatencyToleranceAndDropsBeyond) {
   maggy_controller::DesignOptions khz;
   khz.sample_rate_hz = 1000.0;
-  const auto design = maggy_controller::design_controller(params, {}, khz);
-  for (const double latency : {100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0}) {
-    const LoopOutcome o = run_loop(design, latency, 0.0, 1.5, true, true);
-    std::printf(
-        "1 kHz design on the burst's last record, latency %4.0f µs: %s after %.2f s, peak lateral "
-        "%.2f mm, final %.3f mm\n",
-        latency, o.dropped ? "DROPPED" : "held", o.controlled_s, o.peak_lateral_mm,
-        o.final_lateral_mm);
+  const auto design = maggy_controller::design_controller(maggy::maggy_v2_parameters(), {}, khz);
+  for (const double latency_us : {100.0, 400.0, 800.0, 1200.0}) {
+    const LoopOutcome o = run_loop(design, latency_us, 0.0, 1.5, true, true);
+    EXPECT_FALSE(o.dropped) << latency_us << " µs";
+    EXPECT_LT(o.peak_lateral_mm, 2.0) << latency_us << " µs";
   }
+  const LoopOutcome beyond = run_loop(design, 1600.0, 0.0, 1.5, true, true);
+  EXPECT_TRUE(beyond.dropped) << "1.6 ms is beyond the 1 kHz design's tolerance";
+  EXPECT_LT(beyond.controlled_s, 1.5);
+}
+
+// The 5 kHz design, commanding on every record of a burst as the records arrive (20 µs
+// apart): held to 400 µs, dropped at 800 µs; without bursts (every record sent alone) the
+// same design holds at 800 µs — what the firmware's 1 ms bursts cost it.
+TEST(RigLoop, TheFiveKilohertzDesignLosesToTheBurstsBeyondFourHundredMicroseconds) {
+  maggy_controller::DesignOptions options;
+  options.compute_delay_samples = 0;
+  const auto design =
+      maggy_controller::design_controller(maggy::maggy_v2_parameters(), {}, options);
+  for (const double latency_us : {20.0, 200.0, 400.0}) {
+    const LoopOutcome o = run_loop(design, latency_us, 20.0, 1.5);
+    EXPECT_FALSE(o.dropped) << latency_us << " µs";
+    EXPECT_LT(o.peak_lateral_mm, 3.0) << latency_us << " µs";
+  }
+  EXPECT_TRUE(run_loop(design, 800.0, 20.0, 1.5).dropped);
+  const LoopOutcome no_bursts = run_loop(design, 800.0, 0.0, 1.5, false);
+  EXPECT_FALSE(no_bursts.dropped);
+  EXPECT_LT(no_bursts.peak_lateral_mm, 3.0);
 }
 
 }  // namespace
