@@ -128,6 +128,7 @@ class Supervisor {
         if (child->pid() != pid) continue;
         child->set_exited(status);
         exit_order_.push_back(child.get());
+        if (child->name() == kClockName) kill_the_unresponsive();
         if (abnormal(*child) && !stopping_ && !interrupted_) on_abnormal_exit(*child);
       }
     }
@@ -151,6 +152,23 @@ class Supervisor {
         }
     }
     if (!stop_deadline_) stop_deadline_ = SteadyClock::now() + kStopGrace;
+  }
+
+  // The clock ended the run because a participant stopped responding (frozen, stopped, cut
+  // off): that one will not react to a signal it can handle either, so it is killed now
+  // rather than after the grace period.
+  void kill_the_unresponsive() {
+    if (!options_.clock_here) return;
+    const auto result = read_json(options_.result_file);
+    if (!result || result->value("message", "").find("stopped responding") == std::string::npos)
+      return;
+    const std::string culprit = result->value("failed_participant", "");
+    for (auto& child : processes_)
+      if (child->name() == culprit && child->running()) {
+        progress_.print_line("maglev-run: " + culprit + " stopped responding; killing it");
+        child->send_signal(SIGKILL);
+        stopped_by_launcher_.insert(child.get());
+      }
   }
 
   void interrupt() {

@@ -229,7 +229,17 @@ void LockstepSession::end_locked(RunEnd how, const std::string& why) {
 }
 
 void LockstepSession::wait_for_status_delivery() {
-  status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  // A live clock acknowledges within milliseconds; a dead or frozen one never does, and its
+  // reader stays matched until its lease ends: stop waiting once its heartbeat grants have
+  // been missing for two intervals (a killed clock cost every participant 2 s here).
+  const auto deadline = Clock::now() + std::chrono::seconds(2);
+  while (Clock::now() < deadline) {
+    if (status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 50'000'000)) ==
+        ReturnCode_t::RETCODE_OK)
+      return;
+    const std::lock_guard lock(mutex_);
+    if (clock_heard_ && Clock::now() - last_grant_heard_ > 2 * heartbeat_interval()) return;
+  }
 }
 
 int LockstepSession::run() {
