@@ -541,7 +541,8 @@ int run(int argc, char** argv) {
   }
   if (command == "diff") {
     need(2);
-    return diff(words[1], words[2], args.values("topic"), args.number("tolerance").value_or(0.0),
+    return diff(words[1], words[2], args.values("topic"),
+                args.number("tolerance", runtime::at_least(0.0, "")).value_or(0.0),
                 args.flag("json"));
   }
   if (command == "recover") {

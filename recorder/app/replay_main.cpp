@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -41,21 +42,25 @@ std::vector<std::string> split_list(const std::string& text) {
 
 int paced_replay(const runtime::CommandLine& args) {
   if (args.positional().size() != 1) throw runtime::UsageError("give one recording to replay");
+  // 0: as fast as the writers go (no pacing).
+  const double rate = args.number("rate", runtime::at_least(0.0, "(0: no pacing)")).value_or(1.0);
+  const double wait_s = args.number("wait-readers", runtime::at_least(0.0, "s")).value_or(2.0);
   const recording::Recording recording = recording::Recording::open(args.positional()[0]);
   recording::check_types_match_build(recording);
-  // 0: as fast as the writers go (no pacing).
-  const double rate = args.number("rate").value_or(1.0);
-  if (!(rate >= 0)) throw runtime::UsageError("--rate: expected a factor > 0, or 0 for no pacing");
   const auto base_ns = static_cast<std::uint64_t>(recording.base_step_ns());
   std::uint64_t from_ns = 0;
   std::uint64_t to_ns = ~0ULL;
-  if (const auto step = args.integer("from-step"))
+  // Steps and times that fit the recording's nanosecond clock (int64).
+  const long long max_step = std::numeric_limits<std::int64_t>::max() /
+                             std::max<std::int64_t>(1, recording.base_step_ns());
+  const runtime::NumberRange time_range{0.0, 9.2e9, false, "s"};
+  if (const auto step = args.integer("from-step", 0, max_step))
     from_ns = static_cast<std::uint64_t>(*step) * base_ns;
-  if (const auto step = args.integer("to-step"))
+  if (const auto step = args.integer("to-step", 0, max_step))
     to_ns = static_cast<std::uint64_t>(*step) * base_ns;
-  if (const auto t = args.number("from-time"))
+  if (const auto t = args.number("from-time", time_range))
     from_ns = static_cast<std::uint64_t>(std::llround(*t * 1e9));
-  if (const auto t = args.number("to-time"))
+  if (const auto t = args.number("to-time", time_range))
     to_ns = static_cast<std::uint64_t>(std::llround(*t * 1e9));
   const auto only = split_list(args.value("topics").value_or(""));
   const auto exclude = split_list(args.value("exclude").value_or(""));
@@ -79,7 +84,6 @@ int paced_replay(const runtime::CommandLine& args) {
   if (writers.empty())
     throw runtime::UsageError("no topic left to replay after --topics/--exclude");
   // Give subscribers a moment to match, so the first samples are not sent to nobody.
-  const double wait_s = args.number("wait-readers").value_or(2.0);
   const auto wait_start = SteadyClock::now();
   for (const auto& [channel, writer] : writers) {
     eprosima::fastdds::dds::PublicationMatchedStatus status;

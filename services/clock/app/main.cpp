@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
         argc, argv,
         {"scenario", "ready-timeout", "stall-timeout", "result-json", "progress-interval"},
         {"machine-progress"});
+    // Every number checked before anything starts.
+    const auto ready_timeout = args.number("ready-timeout", runtime::positive("s"));
+    const auto stall_timeout = args.number("stall-timeout", runtime::positive("s"));
+    const auto progress_interval = args.number("progress-interval", runtime::positive("s"));
     runtime::setup_logging(args.value("log-level").value_or(""));
     runtime::install_stop_signals();
     const auto loaded = scenario::load_scenario(args.required("scenario"));
@@ -39,10 +43,10 @@ int main(int argc, char** argv) {
     clock.base_step_ns = loaded.plan.base_step_ns;
     clock.final_step = loaded.plan.total_steps - 1;
     clock.window_steps = lockstep.window_steps;
-    clock.ready_timeout_s = args.number("ready-timeout").value_or(lockstep.ready_timeout_s);
-    clock.stall_timeout_s = args.number("stall-timeout").value_or(lockstep.stall_timeout_s);
+    clock.ready_timeout_s = ready_timeout.value_or(lockstep.ready_timeout_s);
+    clock.stall_timeout_s = stall_timeout.value_or(lockstep.stall_timeout_s);
     clock.liveliness_timeout_s = lockstep.liveliness_timeout_s;
-    clock.progress_interval_s = args.number("progress-interval").value_or(1.0);
+    clock.progress_interval_s = progress_interval.value_or(1.0);
     clock.scenario_name = loaded.scenario.name();
     clock.real_time = lockstep.real_time;
     if (args.flag("machine-progress")) {

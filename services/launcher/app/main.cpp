@@ -286,22 +286,19 @@ int run(int argc, char** argv) {
     std::fputs(kUsage, args.flag("help") ? stdout : stderr);
     return args.flag("help") ? ExitCode::kExitOk : ExitCode::kExitUsage;
   }
+  // Every number checked before anything starts (the clock gets --ready-timeout as given).
+  const double progress_interval =
+      args.number("progress-interval", runtime::positive("s")).value_or(1.0);
+  args.number("ready-timeout", runtime::positive("s"));
+  args.number("live-max-rate", runtime::at_least(0.0, "samples/s"));
   runtime::setup_logging(args.value("log-level").value_or(""));
   runtime::install_stop_signals();
   const auto loaded = scenario::load_scenario(args.positional()[0]);
   const auto settings = participant::run_settings(args, loaded);
-  const double progress_interval = args.number("progress-interval").value_or(1.0);
-  if (!(progress_interval > 0))
-    throw runtime::UsageError("--progress-interval: expected a time > 0 s");
-  if (const auto timeout = args.number("ready-timeout"); timeout && !(*timeout > 0))
-    throw runtime::UsageError("--ready-timeout: expected a time > 0 s, got " +
-                              *args.value("ready-timeout"));
   if (live.address) {
     if (args.flag("fused"))
       throw runtime::UsageError("--live watches a distributed run, not --fused");
     if (!args.flag("print-commands")) launcher::check_live_address(*live.address);
-    if (const auto rate = args.number("live-max-rate"); rate && *rate < 0)
-      throw runtime::UsageError("--live-max-rate: expected samples per second >= 0");
   }
   if (args.flag("fused")) return run_fused(args, loaded, settings, progress_interval);
   return run_distributed(args, loaded, settings, progress_interval, live.address);

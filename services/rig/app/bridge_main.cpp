@@ -126,13 +126,17 @@ class ZerosOnExit {
 int probe(const runtime::CommandLine& args) {
   rig::RigBridgeConfig config;
   config.device = args.required("device");
-  config.baud = static_cast<std::uint32_t>(args.integer("baud").value_or(115200));
-  config.sensor_count = static_cast<std::uint32_t>(args.integer("sensors").value_or(3));
-  rig::validate(config);
-  const double seconds = args.number("seconds").value_or(2.0);
+  config.baud = static_cast<std::uint32_t>(args.integer("baud", 1, 4'000'000).value_or(115200));
+  config.sensor_count = static_cast<std::uint32_t>(args.integer("sensors", 1, 3).value_or(3));
+  try {
+    rig::validate(config);
+  } catch (const std::invalid_argument& error) {
+    throw runtime::UsageError(error.what());
+  }
+  const double seconds = args.number("seconds", runtime::positive("s")).value_or(2.0);
   const rig_io::SerialPort port(config.device, config.baud);
   const ZerosOnExit zeros(port);
-  port.write_all(kZeroPacket);
+  port.write_all(kZeroPacket, std::chrono::seconds(1));
   port.flush_input();
   rig::RecordDecoder decoder(rig::decoder_options(config));
   nlohmann::json first = nlohmann::json::array();
@@ -181,6 +185,11 @@ int probe(const runtime::CommandLine& args) {
 // ---------------------------------------------------------------- the participant
 
 int bridge(const runtime::CommandLine& args) {
+  // Every number checked before anything starts.
+  const auto baud = args.integer("baud", 1, 4'000'000);
+  const auto sensors = args.integer("sensors", 1, 3);
+  const auto timeout_ms = args.number("command-timeout-ms", runtime::positive("ms"));
+  const auto limit = args.integer("duty-limit", 1, rig::kDutyFullScale);
   const auto loaded = scenario::load_scenario(args.required("scenario"));
   const std::string name = args.required("participant");
   const auto settings = participant::run_settings(args, loaded);
@@ -214,16 +223,10 @@ int bridge(const runtime::CommandLine& args) {
   // The command line overrides the scenario (a lab's device path, a first cautious run).
   auto& config = setup.config;
   if (const auto device = args.value("device")) config.device = *device;
-  if (const auto baud = args.integer("baud")) config.baud = static_cast<std::uint32_t>(*baud);
-  if (const auto sensors = args.integer("sensors"))
-    config.sensor_count = static_cast<std::uint32_t>(*sensors);
-  if (const auto timeout = args.number("command-timeout-ms"))
-    config.command_timeout_ns = static_cast<std::int64_t>(*timeout * 1e6);
-  if (const auto limit = args.integer("duty-limit")) {
-    if (*limit < 1 || *limit > rig::kDutyFullScale)
-      throw runtime::UsageError("--duty-limit: expected 1..4096");
-    config.duty_limit = static_cast<std::int16_t>(*limit);
-  }
+  if (baud) config.baud = static_cast<std::uint32_t>(*baud);
+  if (sensors) config.sensor_count = static_cast<std::uint32_t>(*sensors);
+  if (timeout_ms) config.command_timeout_ns = static_cast<std::int64_t>(*timeout_ms * 1e6);
+  if (limit) config.duty_limit = static_cast<std::int16_t>(*limit);
   if (args.flag("latch-safe-state")) config.latch_safe_state = true;
   try {
     rig::validate(config);

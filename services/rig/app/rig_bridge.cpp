@@ -38,12 +38,18 @@ class RigBridge::CommandListener final : public DataReaderListener {
   explicit CommandListener(RigBridge& bridge)
       : bridge_(bridge), codec_(runtime::codec_for<PwmDuties>()), sample_(codec_.make_sample()) {}
   void on_data_available(DataReader* reader) override {
-    SampleInfo info;
-    while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      Signal value;
-      const runtime::Stamp stamp = codec_.decode(sample_.get(), value);
-      bridge_.on_command(stamp, std::get<PwmDuties>(value));
+    // An exception must not leave a DDS thread (std::terminate, the coils as they were).
+    try {
+      SampleInfo info;
+      while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        Signal value;
+        const runtime::Stamp stamp = codec_.decode(sample_.get(), value);
+        bridge_.on_command(stamp, std::get<PwmDuties>(value));
+      }
+    } catch (const std::exception& error) {
+      bridge_.zeros_then_fail(std::string("on a command from ") + topics::kMaggyPwm + ": " +
+                              error.what());
     }
   }
 
@@ -61,11 +67,8 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
       stream_timeline_(setup_.config.sample_period_ns),
       gate_(rig::gate_options(setup_.config)),
       listener_(std::make_unique<CommandListener>(*this)) {
-  {
-    // The known safe state before anything else: the coils off.
-    const std::lock_guard lock(io_mutex_);
-    send_locked(rig::CommandGate::zeros());
-  }
+  // The known safe state before anything else: the coils off.
+  send(rig::CommandGate::zeros());
   const auto& settings = setup_.settings;
   dds_ = std::make_unique<runtime::DdsContext>(setup_.name, settings.dds);
   const auto add_output = [&](const char* topic, std::size_t signal_index) {
@@ -122,8 +125,11 @@ int RigBridge::run() {
   wake_.wake();
   reader_.join();
   safety_.join();
-  const std::lock_guard lock(io_mutex_);
-  send_locked(gate_.end());  // whatever ended the run
+  {
+    const std::lock_guard lock(io_mutex_);
+    queue_locked(gate_.end());  // whatever ended the run
+  }
+  flush_line();
   return code;
 }
 
@@ -154,35 +160,104 @@ void RigBridge::before_report() {
 
 void RigBridge::on_end(runtime::RunEnd how, const std::string& why) {
   ended_ = true;
-  const std::lock_guard lock(io_mutex_);
-  send_locked(gate_.end());
-  if (how != runtime::RunEnd::kComplete)
+  {
+    const std::lock_guard lock(io_mutex_);
+    queue_locked(gate_.end());
+  }
+  flush_line();
+  if (const std::string error = line_error(); !error.empty())
+    spdlog::error(
+        "{}: run ended ({}); zero duties may not have reached the rig: {} (the firmware's 1 s "
+        "watchdog zeroes the coils)",
+        setup_.name, why.empty() ? "?" : why, error);
+  else if (how != runtime::RunEnd::kComplete)
     spdlog::warn("{}: run ended ({}): zero duties sent to the rig", setup_.name,
                  why.empty() ? "?" : why);
 }
 
-void RigBridge::send_locked(const rig::Outgoing& out) {
-  try {
-    port_.write_all(out.packet);
-  } catch (const std::exception& error) {
-    if (io_error_.empty()) io_error_ = error.what();  // the serial thread fails the run
-    return;
+void RigBridge::queue_locked(const rig::Outgoing& out) {
+  const std::lock_guard line(line_mutex_);
+  pending_ = Pending{out, gate_.last_command_ns()};
+}
+
+void RigBridge::send(const rig::Outgoing& out) {
+  {
+    const std::lock_guard lock(io_mutex_);
+    queue_locked(out);
   }
-  // How long the rig went on with the controller's last duties: from that command's arrival
-  // to the zeros leaving on the line (the safety figure; tests/integration/rig_test.cpp).
-  const bool zeros = out.model_duties == rig::Duties{};
-  if (zeros && driving_ && gate_.last_command_ns() > 0) {
-    const double after_ms = static_cast<double>(steady_ns() - gate_.last_command_ns()) * 1e-6;
-    zeros_after_command_ms_ = after_ms;
-    spdlog::info("{}: zero duties sent {:.3f} ms after the controller's last command", setup_.name,
-                 after_ms);
+  flush_line();
+}
+
+std::string RigBridge::line_error() const {
+  const std::lock_guard line(line_mutex_);
+  return line_error_;
+}
+
+void RigBridge::flush_line() {
+  {
+    const std::lock_guard line(line_mutex_);
+    if (line_busy_ || !pending_) return;  // the thread writing takes it
+    line_busy_ = true;
   }
-  driving_ = !zeros;
+  for (;;) {
+    Pending next;
+    bool failed = false;
+    {
+      const std::lock_guard line(line_mutex_);
+      if (!pending_) {
+        line_busy_ = false;
+        return;
+      }
+      next = *pending_;
+      pending_.reset();
+      failed = !line_error_.empty();
+    }
+    const bool zeros = next.out.model_duties == rig::Duties{};
+    if (failed && !zeros) continue;  // a line that failed gets zeros only
+    std::string error;
+    try {
+      port_.write_all(next.out.packet, std::chrono::nanoseconds(setup_.config.command_timeout_ns));
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    const std::int64_t written = steady_ns();
+    const std::lock_guard line(line_mutex_);
+    if (!error.empty()) {
+      if (line_error_.empty()) {
+        line_error_ = error;  // the serial thread fails the run with it
+        wake_.wake();
+      }
+      continue;
+    }
+    // How long the rig went on with the controller's last duties: from that command's arrival
+    // to the zeros leaving on the line (the safety figure; tests/integration/rig_test.cpp).
+    if (zeros && driving_ && next.last_command_ns > 0) {
+      const double after_ms = static_cast<double>(written - next.last_command_ns) * 1e-6;
+      zeros_after_command_ms_ = after_ms;
+      spdlog::info("{}: zero duties sent {:.3f} ms after the controller's last command",
+                   setup_.name, after_ms);
+    }
+    driving_ = !zeros;
+  }
+}
+
+void RigBridge::zeros_then_fail(const std::string& message) {
+  // The coils first: whatever failed, the rig must not go on with the last duties.
+  send(rig::CommandGate::zeros());
+  if (!ended_) session_->fail(message);
 }
 
 // ---------------------------------------------------------------- rig → DDS
 
 void RigBridge::read_loop() {
+  try {
+    read_line();
+  } catch (const std::exception& error) {
+    zeros_then_fail("on the serial thread: " + std::string(error.what()));
+  }
+}
+
+void RigBridge::read_line() {
   std::array<std::uint8_t, 8192> buffer{};
   std::int64_t next_log_ns = steady_ns() + 1'000'000'000;
   const auto fail = [&](const std::string& message) {
@@ -217,16 +292,9 @@ void RigBridge::read_loop() {
         }
       }
     }
-    {
-      std::string error;
-      {
-        const std::lock_guard lock(io_mutex_);
-        error = io_error_;
-      }
-      if (!error.empty()) {
-        fail(error);
-        break;
-      }
+    if (const std::string error = line_error(); !error.empty()) {
+      fail(error);
+      break;
     }
     // The rig always streams: silence while the run goes means the line or the device failed.
     const std::int64_t last = last_record_ns_;
@@ -311,8 +379,7 @@ void RigBridge::on_records(const std::vector<rig::DecodedRecord>& records) {
     ++records_published_;
     if (step == setup_.final_step) {
       finished_ = true;
-      const std::lock_guard lock(io_mutex_);
-      send_locked(gate_.end());
+      send(gate_.end());
       spdlog::info("{}: last step published; zero duties sent to the rig", setup_.name);
     }
   }
@@ -391,19 +458,23 @@ void RigBridge::write(const Staged& staged) {
 
 void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command) {
   const std::int64_t now = steady_ns();
-  const std::lock_guard lock(io_mutex_);
-  if (stamp.run_id != setup_.settings.dds.run_id) {
-    if (!run_id_warned_)
-      spdlog::warn("{}: command with run id {} ignored", setup_.name, stamp.run_id);
-    run_id_warned_ = true;
-    return;
+  {
+    const std::lock_guard lock(io_mutex_);
+    if (stamp.run_id != setup_.settings.dds.run_id) {
+      if (!run_id_warned_)
+        spdlog::warn("{}: command with run id {} ignored", setup_.name, stamp.run_id);
+      run_id_warned_ = true;
+      return;
+    }
+    const auto out = gate_.on_command(command, now);
+    if (gate_.take_event() == rig::GateEvent::kResumed)
+      spdlog::warn("{}: commands resumed at step {}", setup_.name, stamp.step);
+    if (!out) return;
+    queue_locked(*out);
   }
-  const auto out = gate_.on_command(command, now);
-  if (gate_.take_event() == rig::GateEvent::kResumed)
-    spdlog::warn("{}: commands resumed at step {}", setup_.name, stamp.step);
-  if (!out) return;
-  send_locked(*out);
+  flush_line();
   const std::int64_t sent = steady_ns();
+  const std::lock_guard lock(io_mutex_);
   last_command_step_ = std::max(last_command_step_, static_cast<std::int64_t>(stamp.step));
   command_sent_.notify_all();
   const Arrival& arrival = arrivals_[stamp.step % arrivals_.size()];
@@ -432,12 +503,24 @@ void RigBridge::safety_loop() {
       ++next.tv_sec;
     }
     ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-    tick_gate(steady_ns());
+    try {
+      tick_gate(steady_ns());
+    } catch (const std::exception& error) {
+      zeros_then_fail("on the safety thread: " + std::string(error.what()));
+      return;
+    }
   }
 }
 
 void RigBridge::tick_gate(std::int64_t now_ns) {
-  const std::lock_guard lock(io_mutex_);
+  {
+    const std::lock_guard lock(io_mutex_);
+    tick_gate_locked(now_ns);
+  }
+  flush_line();
+}
+
+void RigBridge::tick_gate_locked(std::int64_t now_ns) {
   const auto out = gate_.on_tick(now_ns);
   if (gate_.take_event() == rig::GateEvent::kTimeout)
     spdlog::warn(
@@ -447,7 +530,7 @@ void RigBridge::tick_gate(std::int64_t now_ns) {
         setup_.name, static_cast<double>(now_ns - gate_.last_command_ns()) * 1e-6,
         static_cast<double>(setup_.config.command_timeout_ns) * 1e-6,
         setup_.config.latch_safe_state ? " for the rest of the run" : " until commands resume");
-  if (out) send_locked(*out);
+  if (out) queue_locked(*out);
 }
 
 // ---------------------------------------------------------------- reports
@@ -490,7 +573,11 @@ nlohmann::json RigBridge::rig_json_locked() const {
       {"not_finite_commands", gate_.not_finite_commands()},
       {"ignored_commands", gate_.ignored_commands()},
       {"command_timeouts", gate_.timeouts()},
-      {"zeros_after_last_command_ms", zeros_after_command_ms_},
+      {"zeros_after_last_command_ms",
+       [&] {
+         const std::lock_guard line(line_mutex_);
+         return zeros_after_command_ms_;
+       }()},
       // The clock reports this as the run's real-time pacing: the rig drives the steps.
       {"pacing", pacing_json_locked()}};
 }

@@ -8,7 +8,13 @@
 // Threads: the serial thread reads and decodes the line and publishes under the session lock;
 // the safety thread runs the command gate's timeout every 1 ms; the DDS listener thread forwards
 // each command to the line at once (no thread hop: that is the latency that matters). Lock order:
-// the session's lock before io_mutex_, never the other way.
+// the session's lock before io_mutex_ before line_mutex_, never the other way.
+//
+// The line's writes: the gate decides a packet under io_mutex_ and queues it (queue_locked: the
+// latest decision wins), then, with no lock held, flush_line() writes it — unless another thread
+// is writing already, which then writes it next. So no thread ever waits on a lock for the rig:
+// only the one writing waits, in poll(), for at most the write bound (the command timeout); a
+// write that cannot complete by then fails the run naming the device (issue 12, row 9).
 
 #include <array>
 #include <atomic>
@@ -16,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -100,15 +107,21 @@ class RigBridge final : public runtime::LockstepTask {
     std::int64_t published_ns = 0;  // its field sample was written to DDS
   };
 
-  void read_loop();
+  void read_loop();  // read_line(), an exception turned into zeros and FAILED
+  void read_line();
   void on_records(const std::vector<rig::DecodedRecord>& records);  // session lock held
   Staged stage(std::size_t output, std::size_t slot, std::int64_t step, std::int64_t time_ns,
                const Signal& value);
   void write(const Staged& staged);
   void on_command(const runtime::Stamp& stamp, const PwmDuties& command);  // DDS thread
-  void send_locked(const rig::Outgoing& out);                              // io_mutex_ held
+  void queue_locked(const rig::Outgoing& out);  // io_mutex_ held; then flush_line()
+  void flush_line();                            // no lock held
+  void send(const rig::Outgoing& out);          // queue + flush; io_mutex_ not held
+  std::string line_error() const;
+  void zeros_then_fail(const std::string& message);  // an exception on a bridge thread
   void safety_loop();  // the command timeout, every 1 ms, whatever the serial thread does
   void tick_gate(std::int64_t now_ns);
+  void tick_gate_locked(std::int64_t now_ns);  // io_mutex_ held
   void log_progress();
   nlohmann::json rig_json_locked() const;     // io_mutex_ held
   nlohmann::json pacing_json_locked() const;  // io_mutex_ held
@@ -144,8 +157,6 @@ class RigBridge final : public runtime::LockstepTask {
   std::condition_variable command_sent_;  // a command packet went out
   std::int64_t last_command_step_ = -1;   // the step of the latest one
   rig::CommandGate gate_;
-  bool driving_ = false;                // the last packet sent carried non-zero duties
-  double zeros_after_command_ms_ = -1;  // the latest zeros, after the last command (−1: none)
   std::array<Arrival, 8192> arrivals_{};
   rig::LatencyHistogram command_latency_;  // record in → command out: the figure that matters
   rig::LatencyHistogram latency_in_;       // record in → its field sample written
@@ -155,8 +166,19 @@ class RigBridge final : public runtime::LockstepTask {
   std::uint64_t late_bursts_ = 0;
   std::uint64_t commands_without_record_ = 0;
   rig::DecoderStats decoder_stats_;
-  std::string io_error_;
   bool run_id_warned_ = false;
+
+  // Under line_mutex_ (never held during I/O): the packet to write next and the line's state.
+  struct Pending {
+    rig::Outgoing out;
+    std::int64_t last_command_ns = 0;  // the gate's, when the packet was decided
+  };
+  mutable std::mutex line_mutex_;
+  std::optional<Pending> pending_;
+  bool line_busy_ = false;              // a thread is writing (and writes what is pending next)
+  std::string line_error_;              // the first failed write
+  bool driving_ = false;                // the last packet written carried non-zero duties
+  double zeros_after_command_ms_ = -1;  // the latest zeros, after the last command (−1: none)
 
   std::vector<OutputChannel> outputs_;
   std::unique_ptr<CommandListener> listener_;

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 namespace maglev::runtime {
 
@@ -78,6 +79,56 @@ std::optional<double> CommandLine::number(const std::string& name) const {
   const double parsed = std::strtod(v->c_str(), &end);
   if (errno != 0 || end == v->c_str() || *end != '\0' || !std::isfinite(parsed))
     throw UsageError("--" + name + ": expected a number, got '" + *v + "'");
+  return parsed;
+}
+
+namespace {
+
+std::string format_bound(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+std::string NumberRange::describe() const {
+  const std::string suffix = unit.empty() ? "" : " " + unit;
+  const bool has_min = std::isfinite(min);
+  const bool has_max = std::isfinite(max);
+  if (has_min && has_max && !above_min)
+    return "a number in " + format_bound(min) + ".." + format_bound(max) + suffix;
+  std::string text = "a number";
+  if (has_min) text += (above_min ? " > " : " >= ") + format_bound(min) + suffix;
+  if (has_min && has_max) text += " and";
+  if (has_max) text += " <= " + format_bound(max) + suffix;
+  return text;
+}
+
+std::optional<long long> CommandLine::integer(const std::string& name, long long min,
+                                              long long max) const {
+  const auto v = value(name);
+  if (!v) return std::nullopt;
+  const std::string expected = "--" + name + ": expected an integer in " + std::to_string(min) +
+                               ".." + std::to_string(max) + ", got '" + *v + "'";
+  errno = 0;
+  char* end = nullptr;
+  const long long parsed = std::strtoll(v->c_str(), &end, 10);
+  if (errno != 0 || end == v->c_str() || *end != '\0' || parsed < min || parsed > max)
+    throw UsageError(expected);
+  return parsed;
+}
+
+std::optional<double> CommandLine::number(const std::string& name, const NumberRange& range) const {
+  const auto v = value(name);
+  if (!v) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const double parsed = std::strtod(v->c_str(), &end);
+  const bool in_range =
+      (range.above_min ? parsed > range.min : parsed >= range.min) && parsed <= range.max;
+  if (errno != 0 || end == v->c_str() || *end != '\0' || !std::isfinite(parsed) || !in_range)
+    throw UsageError("--" + name + ": expected " + range.describe() + ", got '" + *v + "'");
   return parsed;
 }
 

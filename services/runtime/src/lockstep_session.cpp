@@ -121,11 +121,10 @@ void LockstepSession::on_grant(std::int64_t through, bool complete, bool abort,
   if (ended_locked() || through < 0) return;  // through < 0: the clock's heartbeat before step 0
   try {
     task_.grant_through(through);
+    after_change_locked();
   } catch (const std::exception& error) {
     fail_locked(error.what());
-    return;
   }
-  after_change_locked();
 }
 
 void LockstepSession::after_change_locked() {
@@ -212,8 +211,9 @@ void LockstepSession::fail_locked(const std::string& message) {
   if (!failure_.empty()) return;
   failure_ = message;
   spdlog::error("{} failed at step {}: {}", options_.name, task_.completed_step() + 1, message);
-  report_locked(control::FAILED, message);
+  // The task's safe state (a rig's zero duties, a closed recording) before anyone hears of it.
   end_locked(RunEnd::kFailed, message);
+  report_locked(control::FAILED, message);
   changed_.notify_all();
 }
 

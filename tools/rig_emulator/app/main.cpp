@@ -4,16 +4,19 @@
 //       [--noise-t T | --no-noise] [--seed N] [--initial-x-mm X] [--initial-y-mm Y]
 //       [--initial-z-mm Z] [--timestamp-start-us N] [--watchdog-s S] [--release-at-s S]
 //       [--drop-rate P] [--garbage-rate P] [--garbage-bytes N] [--stall-ms N --stall-every-s S]
-//       [--duration-s S] [--report FILE] [--truth-log FILE] [--rt-priority N] [--log-level L]
+//       [--stop-reading-at-s S] [--duration-s S] [--report FILE] [--truth-log FILE] [--rt-priority
+//       N] [--log-level L]
 //
 // The first line on stdout is the slave's path (/dev/pts/N); --link PATH also makes PATH a
 // symlink to it (a fixed name for a scenario's rig_bridge.device). Behind it the simulated
 // rig (tools/rig_emulator/rig_emulator.hpp) runs one sample every 200 µs on absolute deadlines
 // of the monotonic clock and speaks the firmware's protocol: a burst of 5 records every 1 ms,
 // command packets applied at the next sample, malformed ones dropped, zeros after 1 s without
-// a valid command. The impairment options inject what USB serial hardware does. It runs until
-// SIGINT/SIGTERM (or --duration-s of emulated time) and then writes the --report JSON: packets,
-// watchdog trips, release and drop, the magnet's peak excursions while under control, how
+// a valid command. The impairment options inject what USB serial hardware does;
+// --stop-reading-at-s S makes the rig stop draining its serial input at S s of emulated time
+// (a hung firmware, a full USB buffer): the host's writes then fill the line and block. It runs
+// until SIGINT/SIGTERM (or --duration-s of emulated time) and then writes the --report JSON:
+// packets, watchdog trips, release and drop, the magnet's peak excursions while under control, how
 // long after the last command the zeros came, and its own timing.
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -31,6 +34,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 
 #include "maglev/rig/latency_histogram.hpp"
@@ -89,6 +93,7 @@ struct Settings {
   std::optional<std::string> report;
   std::optional<std::string> truth_log;
   std::optional<double> duration_s;
+  std::optional<double> stop_reading_at_s;
   std::optional<int> rt_priority;
 };
 
@@ -100,31 +105,39 @@ Settings parse(const runtime::CommandLine& args) {
   if (model != "fast" && model != "accurate")
     throw runtime::UsageError("--model: expected fast or accurate");
   e.accurate_model = model == "accurate";
-  const long long sensors = args.integer("sensors").value_or(3);
+  const long long sensors = args.integer("sensors", 1, 3).value_or(3);
   if (sensors != 1 && sensors != 3) throw runtime::UsageError("--sensors: expected 1 or 3");
   e.sensor_count = static_cast<std::uint32_t>(sensors);
-  e.noise_std_t = args.flag("no-noise") ? 0.0 : args.number("noise-t").value_or(1e-4);
-  if (e.noise_std_t < 0) throw runtime::UsageError("--noise-t: expected >= 0");
-  e.seed = static_cast<std::uint64_t>(args.integer("seed").value_or(1));
-  e.initial_offset[0] = args.number("initial-x-mm").value_or(1.0) * 1e-3;
-  e.initial_offset[1] = args.number("initial-y-mm").value_or(0.0) * 1e-3;
-  e.initial_offset[2] = args.number("initial-z-mm").value_or(0.0) * 1e-3;
-  const long long start = args.integer("timestamp-start-us").value_or(0);
-  if (start < 0 || start > 0xFFFFFFFFLL)
-    throw runtime::UsageError("--timestamp-start-us: expected 0..4294967295");
+  e.noise_std_t = args.flag("no-noise")
+                      ? 0.0
+                      : args.number("noise-t", runtime::at_least(0.0, "T")).value_or(1e-4);
+  e.seed = static_cast<std::uint64_t>(
+      args.integer("seed", 0, std::numeric_limits<long long>::max()).value_or(1));
+  // Offsets a magnet above the rig can have (the emulator holds it there until released).
+  const runtime::NumberRange offset_mm{-100.0, 100.0, false, "mm"};
+  e.initial_offset[0] = args.number("initial-x-mm", offset_mm).value_or(1.0) * 1e-3;
+  e.initial_offset[1] = args.number("initial-y-mm", offset_mm).value_or(0.0) * 1e-3;
+  e.initial_offset[2] = args.number("initial-z-mm", offset_mm).value_or(0.0) * 1e-3;
+  const long long start = args.integer("timestamp-start-us", 0, 0xFFFFFFFFLL).value_or(0);
   e.timestamp_start_us = static_cast<std::uint32_t>(start);
-  const double watchdog_s = args.number("watchdog-s").value_or(1.0);
-  if (!(watchdog_s > 0)) throw runtime::UsageError("--watchdog-s: expected > 0");
+  // Times in s up to a day: beyond, the nanosecond clock would not matter (and could overflow).
+  const runtime::NumberRange day_s{0.0, 86400.0, true, "s"};
+  const runtime::NumberRange from_now_s{0.0, 86400.0, false, "s"};
+  const double watchdog_s = args.number("watchdog-s", day_s).value_or(1.0);
   e.watchdog_ns = static_cast<std::int64_t>(watchdog_s * 1e9);
-  if (const auto release = args.number("release-at-s"))
+  if (const auto release = args.number("release-at-s", from_now_s))
     e.release_at_ns = static_cast<std::int64_t>(*release * 1e9);
 
   auto& i = s.impairments;
-  i.drop_probability = args.number("drop-rate").value_or(0.0);
-  i.garbage_probability = args.number("garbage-rate").value_or(0.0);
-  i.garbage_max_bytes = static_cast<std::uint32_t>(args.integer("garbage-bytes").value_or(8));
-  i.stall_ns = static_cast<std::int64_t>(args.number("stall-ms").value_or(0.0) * 1e6);
-  i.stall_every_ns = static_cast<std::int64_t>(args.number("stall-every-s").value_or(0.0) * 1e9);
+  const runtime::NumberRange probability{0.0, 1.0, false, ""};
+  i.drop_probability = args.number("drop-rate", probability).value_or(0.0);
+  i.garbage_probability = args.number("garbage-rate", probability).value_or(0.0);
+  i.garbage_max_bytes =
+      static_cast<std::uint32_t>(args.integer("garbage-bytes", 1, 4096).value_or(8));
+  i.stall_ns = static_cast<std::int64_t>(
+      args.number("stall-ms", runtime::NumberRange{0.0, 86400e3, false, "ms"}).value_or(0.0) * 1e6);
+  i.stall_every_ns =
+      static_cast<std::int64_t>(args.number("stall-every-s", from_now_s).value_or(0.0) * 1e9);
   if ((i.stall_ns > 0) != (i.stall_every_ns > 0))
     throw runtime::UsageError("--stall-ms and --stall-every-s go together");
   i.seed = derive_seed(e.seed, "rig-emulator-impairments", 0);
@@ -132,8 +145,9 @@ Settings parse(const runtime::CommandLine& args) {
   s.link = args.value("link");
   s.report = args.value("report");
   s.truth_log = args.value("truth-log");
-  s.duration_s = args.number("duration-s");
-  if (const auto priority = args.integer("rt-priority"))
+  s.duration_s = args.number("duration-s", day_s);
+  s.stop_reading_at_s = args.number("stop-reading-at-s", from_now_s);
+  if (const auto priority = args.integer("rt-priority", 1, 99))
     s.rt_priority = static_cast<int>(*priority);
   return s;
 }
@@ -149,14 +163,31 @@ void try_real_time_priority(int priority) {
 }
 
 int run(int argc, char** argv) {
-  const runtime::CommandLine args(
-      argc, argv,
-      {"link",        "params",        "model",        "sensors",      "noise-t",
-       "seed",        "initial-x-mm",  "initial-y-mm", "initial-z-mm", "timestamp-start-us",
-       "watchdog-s",  "release-at-s",  "drop-rate",    "garbage-rate", "garbage-bytes",
-       "stall-ms",    "stall-every-s", "duration-s",   "report",       "truth-log",
-       "rt-priority", "log-level"},
-      {"no-noise", "help"});
+  const runtime::CommandLine args(argc, argv,
+                                  {"link",
+                                   "params",
+                                   "model",
+                                   "sensors",
+                                   "noise-t",
+                                   "seed",
+                                   "initial-x-mm",
+                                   "initial-y-mm",
+                                   "initial-z-mm",
+                                   "timestamp-start-us",
+                                   "watchdog-s",
+                                   "release-at-s",
+                                   "drop-rate",
+                                   "garbage-rate",
+                                   "garbage-bytes",
+                                   "stall-ms",
+                                   "stall-every-s",
+                                   "duration-s",
+                                   "report",
+                                   "truth-log",
+                                   "rt-priority",
+                                   "log-level",
+                                   "stop-reading-at-s"},
+                                  {"no-noise", "help"});
   if (args.flag("help")) {
     std::fputs(
         "usage: maglev-rig-emulator [--link PATH] [--report FILE] [options]  (see the source "
@@ -199,6 +230,7 @@ int run(int argc, char** argv) {
   std::int64_t next_status_ns = start_ns + 1'000'000'000;
   bool was_released = false;
   bool was_dropped = false;
+  bool stopped_reading = false;
   std::array<std::uint8_t, 4096> input{};
   const auto limit_samples = settings.duration_s
                                  ? static_cast<std::uint64_t>(*settings.duration_s / 200e-6 + 0.5)
@@ -208,7 +240,15 @@ int run(int argc, char** argv) {
     sleep_until_ns(deadline);
     const std::int64_t now = steady_ns();
     lateness.add(static_cast<double>(now - deadline) * 1e-3);
-    for (;;) {  // every command byte that has come
+    const bool reading =
+        !settings.stop_reading_at_s ||
+        static_cast<double>(emulator.time_ns()) * 1e-9 < *settings.stop_reading_at_s;
+    if (!reading && !stopped_reading) {
+      stopped_reading = true;
+      spdlog::warn("t = {:.3f} s: the rig stops reading its serial line (--stop-reading-at-s)",
+                   static_cast<double>(emulator.time_ns()) * 1e-9);
+    }
+    for (; reading;) {  // every command byte that has come
       const ssize_t n = ::read(pty.master.get(), input.data(), input.size());
       if (n <= 0) break;
       emulator.receive({input.data(), static_cast<std::size_t>(n)}, now);

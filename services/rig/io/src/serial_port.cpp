@@ -1,6 +1,7 @@
 #include "maglev/rig_io/serial_port.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
@@ -98,21 +99,39 @@ SerialPort::SerialPort(const std::string& path, std::uint32_t baud) : path_(path
   ::cfsetospeed(&tio, speed);
   if (::tcsetattr(fd_.get(), TCSANOW, &tio) != 0)
     throw std::runtime_error("cannot set raw mode on " + path + ": " + std::strerror(errno));
-  // Blocking writes from here on (a 10-byte command must go out whole).
-  const int flags = ::fcntl(fd_.get(), F_GETFL);
-  if (flags < 0 || ::fcntl(fd_.get(), F_SETFL, flags & ~O_NONBLOCK) != 0)
-    throw std::runtime_error("cannot configure " + path + ": " + std::strerror(errno));
+  // The descriptor stays non-blocking: write_all() waits in poll() with a deadline instead.
 }
 
-void SerialPort::write_all(std::span<const std::uint8_t> bytes) const {
+void SerialPort::write_all(std::span<const std::uint8_t> bytes,
+                           std::chrono::nanoseconds timeout) const {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + timeout;
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd_.get(), bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error("write to " + path_ + " failed: " + std::strerror(errno));
+    if (n >= 0) {
+      done += static_cast<std::size_t>(n);
+      continue;
     }
-    done += static_cast<std::size_t>(n);
+    if (errno == EINTR) continue;
+    if (errno != EAGAIN)
+      throw std::runtime_error("write to " + path_ + " failed: " + std::strerror(errno));
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
+    pollfd fd{fd_.get(), POLLOUT, 0};
+    const int ready = left.count() > 0 ? ::poll(&fd, 1, static_cast<int>(left.count())) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0)
+      throw SerialWriteTimeout(
+          "write to " + path_ + " did not complete within " +
+          std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()) +
+          " ms (" + std::to_string(done) + " of " + std::to_string(bytes.size()) +
+          " bytes written): the rig stopped reading its serial line");
+    if (ready < 0)
+      throw std::runtime_error("poll on " + path_ + " failed: " + std::strerror(errno));
+    if ((fd.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0 && (fd.revents & POLLOUT) == 0)
+      throw std::runtime_error("write to " + path_ +
+                               " failed: the device hung up (the rig was unplugged or the "
+                               "emulator stopped)");
   }
 }
 

@@ -66,18 +66,18 @@ class LockstepSession {
   LockstepSession& operator=(const LockstepSession&) = delete;
 
   // Runs `change` under the session lock (typically from a DDS listener), then reports
-  // progress. An exception thrown by `change` fails this participant with its message.
+  // progress. An exception thrown by `change` or by the report (the task's batch write) fails
+  // this participant with its message: it never leaves a listener's thread (std::terminate).
   template <class F>
   void update(F&& change) {
     const std::lock_guard lock(mutex_);
     if (ended_locked()) return;
     try {
       change();
+      after_change_locked();
     } catch (const std::exception& error) {
       fail_locked(error.what());
-      return;
     }
-    after_change_locked();
   }
   void fail(const std::string& message);
   // Connect, report READY, run until the run ends; returns the process exit code.
