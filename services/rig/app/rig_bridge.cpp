@@ -175,9 +175,15 @@ void RigBridge::on_end(runtime::RunEnd how, const std::string& why) {
                  why.empty() ? "?" : why);
 }
 
-void RigBridge::queue_locked(const rig::Outgoing& out) {
+void RigBridge::queue_locked(const rig::Outgoing& out, bool lost_control) {
+  const std::int64_t now = steady_ns();
   const std::lock_guard line(line_mutex_);
-  pending_ = Pending{out, gate_.last_command_ns()};
+  pending_ = Pending{out, gate_.last_command_ns(), now, lost_control};
+}
+
+std::string RigBridge::lost_control_reason() {
+  const std::lock_guard lock(io_mutex_);
+  return std::exchange(lost_control_, std::string());
 }
 
 void RigBridge::send(const rig::Outgoing& out) {
@@ -236,6 +242,11 @@ void RigBridge::flush_line() {
       zeros_after_command_ms_ = after_ms;
       spdlog::info("{}: zero duties sent {:.3f} ms after the controller's last command",
                    setup_.name, after_ms);
+    }
+    if (next.lost_control) {
+      lost_control_zeros_ms_ = static_cast<double>(written - next.decided_ns) * 1e-6;
+      spdlog::info("{}: zero duties on the line {:.3f} ms after the loss of control was declared",
+                   setup_.name, lost_control_zeros_ms_);
     }
     driving_ = !zeros;
   }
@@ -467,12 +478,32 @@ void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command
       return;
     }
     const auto out = gate_.on_command(command, now);
-    if (gate_.take_event() == rig::GateEvent::kResumed)
+    const rig::GateEvent event = gate_.take_event();
+    if (event == rig::GateEvent::kResumed)
       spdlog::warn("{}: commands resumed at step {}", setup_.name, stamp.step);
     if (!out) return;
-    queue_locked(*out);
+    queue_locked(*out, event == rig::GateEvent::kLostControl);
+    if (event == rig::GateEvent::kLostControl) {
+      const double saturated_ms = static_cast<double>(now - gate_.saturated_since_ns()) * 1e-6;
+      lost_control_ = fmt::format(
+          "loss of control at t = {:.3f} s (step {}): the controller held a coil at ±{} (the duty "
+          "limit) for {:.0f} ms, beyond saturation_timeout_s = {:.3f} s: zero duties sent, the "
+          "magnet is not levitated",
+          static_cast<double>(stamp.sim_time_ns) * 1e-9, stamp.step, setup_.config.duty_limit,
+          saturated_ms, static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9);
+      lost_control_json_ = {{"time_s", static_cast<double>(stamp.sim_time_ns) * 1e-9},
+                            {"step", stamp.step},
+                            {"saturated_ms", saturated_ms},
+                            {"saturation_timeout_s",
+                             static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9}};
+    }
   }
   flush_line();
+  if (std::string reason = lost_control_reason(); !reason.empty()) {
+    spdlog::error("{}: EVENT {}", setup_.name, reason);
+    if (!ended_) session_->fail(reason);
+    return;
+  }
   const std::int64_t sent = steady_ns();
   const std::lock_guard lock(io_mutex_);
   last_command_step_ = std::max(last_command_step_, static_cast<std::int64_t>(stamp.step));
@@ -573,6 +604,12 @@ nlohmann::json RigBridge::rig_json_locked() const {
       {"not_finite_commands", gate_.not_finite_commands()},
       {"ignored_commands", gate_.ignored_commands()},
       {"command_timeouts", gate_.timeouts()},
+      {"lost_control", lost_control_json_.is_null() ? nlohmann::json(nullptr) : [&] {
+         nlohmann::json out = lost_control_json_;
+         const std::lock_guard line(line_mutex_);
+         out["zeros_after_detection_ms"] = lost_control_zeros_ms_;
+         return out;
+       }()},
       {"zeros_after_last_command_ms",
        [&] {
          const std::lock_guard line(line_mutex_);

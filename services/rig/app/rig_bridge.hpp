@@ -114,9 +114,11 @@ class RigBridge final : public runtime::LockstepTask {
                const Signal& value);
   void write(const Staged& staged);
   void on_command(const runtime::Stamp& stamp, const PwmDuties& command);  // DDS thread
-  void queue_locked(const rig::Outgoing& out);  // io_mutex_ held; then flush_line()
-  void flush_line();                            // no lock held
-  void send(const rig::Outgoing& out);          // queue + flush; io_mutex_ not held
+  // io_mutex_ held; then flush_line().
+  void queue_locked(const rig::Outgoing& out, bool lost_control = false);
+  std::string lost_control_reason();    // the loss of control to report, once
+  void flush_line();                    // no lock held
+  void send(const rig::Outgoing& out);  // queue + flush; io_mutex_ not held
   std::string line_error() const;
   void zeros_then_fail(const std::string& message);  // an exception on a bridge thread
   void safety_loop();  // the command timeout, every 1 ms, whatever the serial thread does
@@ -167,11 +169,15 @@ class RigBridge final : public runtime::LockstepTask {
   std::uint64_t commands_without_record_ = 0;
   rig::DecoderStats decoder_stats_;
   bool run_id_warned_ = false;
+  std::string lost_control_;          // the loss of control, until reported
+  nlohmann::json lost_control_json_;  // the same, for the summary
 
   // Under line_mutex_ (never held during I/O): the packet to write next and the line's state.
   struct Pending {
     rig::Outgoing out;
     std::int64_t last_command_ns = 0;  // the gate's, when the packet was decided
+    std::int64_t decided_ns = 0;
+    bool lost_control = false;  // the zeros of a loss of control
   };
   mutable std::mutex line_mutex_;
   std::optional<Pending> pending_;
@@ -179,6 +185,7 @@ class RigBridge final : public runtime::LockstepTask {
   std::string line_error_;              // the first failed write
   bool driving_ = false;                // the last packet written carried non-zero duties
   double zeros_after_command_ms_ = -1;  // the latest zeros, after the last command (−1: none)
+  double lost_control_zeros_ms_ = -1;   // loss of control declared → its zeros written
 
   std::vector<OutputChannel> outputs_;
   std::unique_ptr<CommandListener> listener_;

@@ -54,6 +54,21 @@ std::optional<Outgoing> CommandGate::on_command(const PwmDuties& command, std::i
   }
   last_command_ns_ = now_ns;
   ++commands_;
+  if (options_.saturation_timeout_ns > 0) {
+    bool saturated = false;
+    for (const std::int16_t duty : command.duty)
+      saturated = saturated || duty >= options_.duty_limit || duty <= -options_.duty_limit;
+    if (!saturated || (command.status & pwm_status::kNotFinite) != 0) {
+      saturated_ = false;
+    } else if (!saturated_) {
+      saturated_ = true;
+      saturated_since_ns_ = now_ns;
+    } else if (now_ns - saturated_since_ns_ > options_.saturation_timeout_ns) {
+      lost_control_ns_ = now_ns;
+      event_ = GateEvent::kLostControl;
+      return end();
+    }
+  }
   Outgoing out = sanitize(command);
   if ((out.flags & pwm_status::kClamped) != 0) ++clamped_;
   if ((out.flags & pwm_status::kNotFinite) != 0) ++not_finite_;

@@ -45,6 +45,8 @@ void validate(const RigBridgeConfig& config) {
   if (!(config.sensor_range_t > 0.0) || !std::isfinite(config.sensor_range_t))
     fail("sensor_range_t: expected > 0");
   if (config.silence_timeout_ns <= 0) fail("silence timeout must be > 0");
+  if (config.saturation_timeout_ns < 0 || config.saturation_timeout_ns > 60'000'000'000)
+    fail("saturation_timeout_s: expected 0 (off) .. 60 s");
 }
 
 DecoderOptions decoder_options(const RigBridgeConfig& config) {
@@ -61,6 +63,7 @@ GateOptions gate_options(const RigBridgeConfig& config) {
   options.command_timeout_ns = config.command_timeout_ns;
   options.duty_limit = config.duty_limit;
   options.latch_safe_state = config.latch_safe_state;
+  options.saturation_timeout_ns = config.saturation_timeout_ns;
   return options;
 }
 

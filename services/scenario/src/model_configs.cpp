@@ -314,6 +314,7 @@ rig::RigBridgeConfig to_rig_bridge_config(const RigBridge& bridge) {
       static_cast<std::uint32_t>(std::llround(bridge.timestamp_tolerance_s() * 1e6));
   config.field_limit_t = bridge.field_limit_t();
   config.sensor_range_t = bridge.sensor_range_t();
+  config.saturation_timeout_ns = std::llround(bridge.saturation_timeout_s() * 1e9);
   return config;
 }
 

@@ -438,6 +438,10 @@ void check_rig_bridge(Checker& check, const Scenario& scenario, const Participan
                 "expected 1 µs up to half the sample period" + got(bridge.timestamp_tolerance_s()));
   check.positive(key, "field_limit_t", bridge.field_limit_t());
   check.positive(key, "sensor_range_t", bridge.sensor_range_t());
+  if (check.non_negative(key, "saturation_timeout_s", bridge.saturation_timeout_s()) &&
+      bridge.saturation_timeout_s() > 60.0)
+    check.error(join_path(key, "saturation_timeout_s"),
+                "expected 0 (off) .. 60 s" + got(bridge.saturation_timeout_s()));
   if (scenario.lockstep().mode() != Lockstep::REAL_TIME)
     check.error(
         key,

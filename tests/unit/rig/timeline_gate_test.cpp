@@ -91,6 +91,57 @@ TEST(CommandGate, ZerosAfterTheTimeoutRepeatedUntilCommandsResume) {
   }
 }
 
+// Issue 12, row 14: a controller pinned at the duty limit has lost the magnet.
+TEST(CommandGate, CommandsSaturatedBeyondTheTimeoutAreALossOfControl) {
+  GateOptions options;
+  options.duty_limit = 4096;
+  options.saturation_timeout_ns = 250'000'000;
+  CommandGate gate(options);
+  gate.start(0);
+  // Saturated now and then (a release, a push) is control: each break restarts the time.
+  for (std::int64_t t = 1'000'000; t < 2'000'000'000; t += 1'000'000) {
+    const bool saturated_phase = (t / 200'000'000) % 2 == 0;  // 200 ms on, 200 ms off
+    ASSERT_TRUE(
+        gate.on_command(saturated_phase ? command(4096, -4096, 10, 10) : command(900, 0, 0, 0), t));
+    ASSERT_EQ(gate.take_event(), GateEvent::kNone) << t;
+  }
+  // Beyond the limit counts as at it (clamped); 250 ms is not yet beyond 250 ms.
+  const std::int64_t from = 2'000'000'000;
+  for (std::int64_t t = from; t <= from + 250'000'000; t += 1'000'000) {
+    ASSERT_TRUE(gate.on_command(command(5000, 4096, -4096, -9000), t));
+    ASSERT_EQ(gate.take_event(), GateEvent::kNone) << t;
+  }
+  EXPECT_FALSE(gate.ended());
+  const auto zeros = gate.on_command(command(4096, 4096, 4096, 4096), from + 251'000'000);
+  ASSERT_TRUE(zeros);
+  EXPECT_EQ(zeros->packet, encode_command({}));
+  EXPECT_EQ(gate.take_event(), GateEvent::kLostControl);
+  EXPECT_TRUE(gate.ended());
+  EXPECT_EQ(gate.lost_control_ns(), from + 251'000'000);
+  EXPECT_EQ(gate.saturated_since_ns(), from);
+  EXPECT_FALSE(gate.on_command(command(1, 1, 1, 1), from + 252'000'000));  // nothing after
+}
+
+TEST(CommandGate, TheLossOfControlCheckFollowsTheDutyLimitAndCanBeOff) {
+  GateOptions limited;
+  limited.duty_limit = 1000;
+  limited.saturation_timeout_ns = 10'000'000;
+  CommandGate gate(limited);
+  gate.start(0);
+  for (std::int64_t t = 0; t <= 10'000'000; t += 1'000'000)
+    ASSERT_TRUE(gate.on_command(command(0, 0, -1000, 0), t));
+  ASSERT_TRUE(gate.on_command(command(0, 0, -1000, 0), 11'000'000));
+  EXPECT_EQ(gate.take_event(), GateEvent::kLostControl);
+
+  GateOptions off;  // saturation_timeout_ns = 0
+  CommandGate unchecked(off);
+  unchecked.start(0);
+  for (std::int64_t t = 0; t < 2'000'000'000; t += 1'000'000)
+    ASSERT_TRUE(unchecked.on_command(command(4096, 4096, 4096, 4096), t));
+  EXPECT_EQ(unchecked.take_event(), GateEvent::kNone);
+  EXPECT_FALSE(unchecked.ended());
+}
+
 TEST(CommandGate, LatchedSafeStateAndTheEndIgnoreLaterCommands) {
   GateOptions options;
   options.latch_safe_state = true;

@@ -10,6 +10,9 @@
 //   once (an event: kTimeout, flag kSafeState) and repeats them every zero_repeat, so that a
 //   byte lost on the line cannot leave the coils on. A later command resumes (kResumed),
 //   unless latch_safe_state: then the rest of the run stays at zero.
+// * Loss of control: a command at or beyond ±duty_limit on any coil, without a break, for
+//   longer than saturation_timeout (0: off) ends the gate (kLostControl): zeros, and every later
+//   command is ignored. A levitated magnet needs a fraction of full duty.
 // * end(): zeros, and every later command is ignored. The firmware's own 1 s watchdog is the
 //   last line of defence, not the first.
 
@@ -26,6 +29,7 @@ struct GateOptions {
   std::int16_t duty_limit = kDutyFullScale;
   bool latch_safe_state = false;
   std::int64_t zero_repeat_ns = 50'000'000;
+  std::int64_t saturation_timeout_ns = 0;  // 0: no loss-of-control check
 };
 
 struct Outgoing {
@@ -34,7 +38,7 @@ struct Outgoing {
   std::uint32_t flags = 0;  // maglev::pwm_status
 };
 
-enum class GateEvent { kNone, kTimeout, kResumed };
+enum class GateEvent { kNone, kTimeout, kResumed, kLostControl };
 
 class CommandGate {
  public:
@@ -65,6 +69,10 @@ class CommandGate {
   // Flags of what is applied now: kSafeState while at zero, else the last command's.
   std::uint32_t flags() const;
   std::int64_t last_command_ns() const { return last_command_ns_; }
+  // Loss of control: when it was declared (0: not), and since when the commands were saturated
+  // (the latest such stretch).
+  std::int64_t lost_control_ns() const { return lost_control_ns_; }
+  std::int64_t saturated_since_ns() const { return saturated_since_ns_; }
   std::uint64_t commands() const { return commands_; }
   std::uint64_t timeouts() const { return timeouts_; }
   std::uint64_t clamped_commands() const { return clamped_; }
@@ -79,6 +87,9 @@ class CommandGate {
   bool ended_ = false;
   std::int64_t last_command_ns_ = 0;
   std::int64_t last_zeros_ns_ = 0;
+  bool saturated_ = false;  // the commands have been at the duty limit since saturated_since_ns_
+  std::int64_t saturated_since_ns_ = 0;
+  std::int64_t lost_control_ns_ = 0;
   std::uint32_t last_flags_ = 0;
   GateEvent event_ = GateEvent::kNone;
   std::uint64_t commands_ = 0;

@@ -29,6 +29,7 @@ struct RigBridgeConfig {
   double field_limit_t = 0.2;                       // decoder: a plausible reading is within ±this
   double sensor_range_t = 0.160;                    // readings at the range are flagged saturated
   std::int64_t silence_timeout_ns = 1'000'000'000;  // no record for this long: fail the run
+  std::int64_t saturation_timeout_ns = 250'000'000;  // commands at ±duty_limit this long: lost
 };
 
 // Throws std::invalid_argument naming the field.
