@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -122,6 +123,19 @@ std::filesystem::path emulated_scenario(const TempDir& dir, const std::string& l
                                      {"design_file", "\"" + design.string() + "\""}}));
 }
 
+// The emulator's own tick lateness: beyond 1 ms p99 the machine is too busy for a real-time
+// verdict on control quality (bench/rig/rig_bench.cpp, kBusyTickP99Us).
+constexpr double kBusyTickP99Us = 1000.0;
+
+bool too_busy(const nlohmann::json& report) {
+  return report["tick_lateness"]["p99_us"].get<double>() > kBusyTickP99Us;
+}
+
+std::string busy_message(const nlohmann::json& report) {
+  return "the machine is too busy for a real-time rig run: the emulator's ticks were " +
+         report["tick_lateness"]["p99_us"].dump() + " µs late at p99 (limit 1000 µs)";
+}
+
 // The simulated scenario and its 1 kHz design (the one both runs use).
 std::filesystem::path designed_simulation(const TempDir& dir, const std::filesystem::path& design) {
   const auto file = dir.write(
@@ -176,6 +190,8 @@ TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
        dir.path("rig.mcap").string(), "--summary-json", dir.path("rig.json").string()},
       seconds(180), [&](int, double) { rig_controller.look(); });
   const auto report = emulator.stop();
+  // Under load the magnet can fall: the bridge then fails the run (loss of control), rightly.
+  if (real.exit_code != 0 && too_busy(report)) GTEST_SKIP() << busy_message(report);
   ASSERT_EQ(real.exit_code, 0) << real.out << real.err;
   std::cout << "the emulator's report:\n" << report.dump(2) << "\n";
 
@@ -263,6 +279,13 @@ std::optional<double> bridge_zeros_after_ms(const CommandResult& run) {
   return std::nullopt;
 }
 
+// The magnet fell before the controller was signalled (the bridge ended the run: loss of
+// control), on a machine too busy for real time: the run tested nothing of the signal.
+bool lost_before_the_signal(const Interrupted& r) {
+  return too_busy(r.report) &&
+         (r.run.out + r.run.err).find("loss of control at") != std::string::npos;
+}
+
 void expect_the_rig_got_zeros(const Interrupted& r) {
   ASSERT_TRUE(r.report["zero_after_commands_ms"].is_number()) << r.report.dump(2);
   EXPECT_LT(r.report["zero_after_commands_ms"].get<double>(), 1000.0) << r.report.dump(2);
@@ -274,6 +297,7 @@ void expect_the_rig_got_zeros(const Interrupted& r) {
 TEST(Rig, KillingTheControllerMidRunZeroesTheDutiesWithinTheCommandTimeout) {
   TempDir dir;
   const auto r = interrupt_controller(dir, SIGKILL, test_domain(62));
+  if (lost_before_the_signal(r)) GTEST_SKIP() << busy_message(r.report);
   EXPECT_NE(r.run.exit_code, 0);  // the run failed, and says so
   EXPECT_NE(r.run.err.find("controller"), std::string::npos) << r.run.err;
   const auto after_ms = bridge_zeros_after_ms(r.run);
@@ -291,6 +315,7 @@ TEST(Rig, KillingTheControllerMidRunZeroesTheDutiesWithinTheCommandTimeout) {
 TEST(Rig, AStalledControllerTripsTheBridgesCommandTimeout) {
   TempDir dir;
   const auto r = interrupt_controller(dir, SIGSTOP, test_domain(63));
+  if (lost_before_the_signal(r)) GTEST_SKIP() << busy_message(r.report);
   EXPECT_NE(r.run.exit_code, 0);
   const std::string output = r.run.out + r.run.err;
   EXPECT_NE(output.find("EVENT command timeout"), std::string::npos) << output;
@@ -300,6 +325,93 @@ TEST(Rig, AStalledControllerTripsTheBridgesCommandTimeout) {
   EXPECT_GE(*after_ms, kTimeoutMs) << output;
   EXPECT_LT(*after_ms, kTimeoutMs + kSlackMs) << output;
   expect_the_rig_got_zeros(r);
+}
+
+// The first number after `marker` in a run's output.
+std::optional<double> number_after(const CommandResult& run, const std::string& marker) {
+  const std::string output = run.out + run.err;
+  const auto at = output.find(marker);
+  if (at == std::string::npos) return std::nullopt;
+  return std::stod(output.substr(at + marker.size()));
+}
+
+// Issue 12, row 9: the rig stops draining its serial line (a hung firmware, a full USB buffer).
+// The bridge's writes fill the line; a write that cannot complete within the command timeout
+// fails the run naming the device, and the bridge exits by itself — before, a blocking write
+// held the bridge's I/O lock: the safety thread, the command listener and on_end hung, and
+// maglev-run had to SIGKILL it.
+TEST(Rig, ARigThatStopsReadingItsLineFailsTheRunNamingTheDeviceAndTheBridgeExits) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  Emulator emulator(dir, {"--stop-reading-at-s", "1.5"});
+  // The loss-of-control check off: this run is about the line, whatever the magnet does.
+  const auto rig = dir.write(
+      "rig.pbtxt", scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated.pbtxt",
+                                    {{"duration_s", "8"},
+                                     {"device", "\"" + emulator.link() + "\""},
+                                     {"design_file", "\"" + design.string() + "\""},
+                                     {"saturation_timeout_s", "0"}}));
+  const auto started = std::chrono::steady_clock::now();
+  const auto run = run_command(
+      {bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(64))}, seconds(60));
+  const double took_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const auto report = emulator.stop();
+  const std::string output = run.out + run.err;
+  std::cout << "run ended after " << took_s << " s; the emulator's report:\n"
+            << report.dump(2) << "\n";
+  EXPECT_EQ(run.exit_code, 1) << output;
+  EXPECT_NE(output.find("write to " + emulator.link() + " did not complete within 20 ms"),
+            std::string::npos)
+      << output;
+  EXPECT_NE(output.find("the rig stopped reading its serial line"), std::string::npos) << output;
+  // It stopped by itself: nothing had to be killed.
+  EXPECT_EQ(output.find("did not stop; killing it"), std::string::npos) << output;
+  EXPECT_LT(took_s, 30.0) << output;  // 8 s of run at most, and the start
+}
+
+// Issue 12, row 14: a controller that cannot hold the magnet (here: its LQR gain negated, so it
+// drives the magnet away and saturates) is a loss of control. The bridge zeroes the duties
+// and ends the run FAILED with the reason and the time — never a "complete" run that dropped
+// the magnet. The figure is the bridge's (loss declared → zeros written); the emulator
+// confirms the zeros reached the rig before its 1 s watchdog.
+TEST(Rig, AControllerPinnedAtTheDutyLimitIsALossOfControlZeroedAndFailed) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  auto wrong = read_json(design);
+  for (auto& row : wrong["lqr_gain"])
+    for (auto& gain : row) gain = -gain.get<double>();
+  const auto wrong_design = dir.path("wrong.design.json");
+  {
+    std::ofstream out(wrong_design);
+    out << wrong.dump();
+  }
+  Emulator emulator(dir);
+  const auto rig = emulated_scenario(dir, emulator.link(), wrong_design, 4.0);
+  const auto run =
+      run_command({bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(65)),
+                   "--summary-json", dir.path("rig.json").string()},
+                  seconds(120));
+  const auto report = emulator.stop();
+  const std::string output = run.out + run.err;
+  std::cout << "the emulator's report:\n" << report.dump(2) << "\n";
+  EXPECT_EQ(run.exit_code, 1) << output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("rig.json")));  // no summary of a "complete" run
+  EXPECT_NE(output.find("run failed: process 'bridge' failed"), std::string::npos) << output;
+  const auto at_s = number_after(run, "loss of control at t = ");
+  ASSERT_TRUE(at_s.has_value()) << output;
+  EXPECT_GT(*at_s, 0.25);  // at least the saturation timeout into the run
+  EXPECT_LT(*at_s, 4.0);
+  const auto zeros_ms = number_after(run, "zero duties on the line ");
+  ASSERT_TRUE(zeros_ms.has_value()) << output;
+  std::cout << "loss of control at t = " << *at_s << " s; zeros on the line " << *zeros_ms
+            << " ms after it was declared\n";
+  EXPECT_LT(*zeros_ms, kTimeoutMs + kSlackMs) << output;  // the same bound as the timeout's
+  ASSERT_TRUE(report["zero_after_commands_ms"].is_number()) << report.dump(2);
+  EXPECT_LT(report["zero_after_commands_ms"].get<double>(), 1000.0) << report.dump(2);
+  EXPECT_EQ(report["watchdog_trips"], 0) << report.dump(2);  // the bridge zeroed them
 }
 
 }  // namespace
