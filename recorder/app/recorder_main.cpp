@@ -132,10 +132,15 @@ class RecorderTask final : public runtime::LockstepTask {
    public:
     Listener(RecorderTask& task, std::size_t topic) : task_(task), topic_(topic) {}
     void on_data_available(DataReader* reader) override {
-      runtime::RawSample sample;
-      SampleInfo info;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK)
-        if (info.valid_data) task_.on_sample(topic_, std::move(sample.bytes));
+      // An exception must not leave a DDS thread (std::terminate): it fails the recorder.
+      try {
+        runtime::RawSample sample;
+        SampleInfo info;
+        while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) task_.on_sample(topic_, std::move(sample.bytes));
+      } catch (const std::exception& error) {
+        task_.session_->fail(error.what());
+      }
     }
 
    private:
@@ -147,10 +152,14 @@ class RecorderTask final : public runtime::LockstepTask {
    public:
     explicit BatchListener(RecorderTask& task) : task_(task) {}
     void on_data_available(DataReader* reader) override {
-      control::SampleBatch batch;
-      SampleInfo info;
-      while (reader->take_next_sample(&batch, &info) == ReturnCode_t::RETCODE_OK)
-        if (info.valid_data) task_.on_batch(batch);
+      try {
+        control::SampleBatch batch;
+        SampleInfo info;
+        while (reader->take_next_sample(&batch, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) task_.on_batch(batch);
+      } catch (const std::exception& error) {
+        task_.session_->fail(error.what());
+      }
     }
 
    private:

@@ -364,6 +364,38 @@ TEST(Replay, PacedReplayPublishesTheRecordedSamplesInRealTime) {
       << r.err;  // 501 steps of each topic
 }
 
+// A file system that fills up mid-run (issue 12, row 10): the recorder's failing write, inside
+// its DDS listener, is a FAILED status with the reason — the run stops naming the recorder and
+// the cause — never std::terminate. A 256 KB tmpfs mounted by the test (root only).
+TEST(CrashSafety, AFullFileSystemFailsTheRecorderWithTheReasonNotATerminate) {
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
+  TempDir dir;
+  const auto mount_point = dir.path("full");
+  std::filesystem::create_directories(mount_point);
+  const auto mounted =
+      run_command({"mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", mount_point.string()},
+                  std::chrono::seconds(30));
+  if (mounted.exit_code != 0) GTEST_SKIP() << "cannot mount a tmpfs: " << mounted.err;
+  struct Unmount {
+    std::string path;
+    ~Unmount() { run_command({"umount", path}, std::chrono::seconds(30)); }
+  } unmount{mount_point.string()};
+  const auto file = mount_point / "run.mcap";
+  const auto run =
+      run_command({bin("maglev-run"), (source_dir() / "scenarios" / "bogie_damped.pbtxt").string(),
+                   "--domain", std::to_string(test_domain(28)), "--record", file.string()},
+                  std::chrono::seconds(120));
+  const std::string output = run.out + run.err;
+  EXPECT_EQ(run.exit_code, 1) << output;
+  EXPECT_NE(output.find("recorder failed at step"), std::string::npos) << output;
+  EXPECT_NE(output.find("participant 'recorder' failed: cannot write " + file.string() +
+                        ": No space left on device"),
+            std::string::npos)
+      << output;
+  EXPECT_EQ(output.find("terminate called"), std::string::npos) << output;
+  EXPECT_EQ(output.find("did not stop; killing it"), std::string::npos) << output;
+}
+
 TEST(CrashSafety, AfterSigkillOfTheRecorderEveryCompletedChunkIsReadableAndRecoverable) {
   TempDir dir;
   // Small chunks, flushed at least every 0.2 s, and a long run.

@@ -190,8 +190,9 @@ TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
        dir.path("rig.mcap").string(), "--summary-json", dir.path("rig.json").string()},
       seconds(180), [&](int, double) { rig_controller.look(); });
   const auto report = emulator.stop();
-  // Under load the magnet can fall: the bridge then fails the run (loss of control), rightly.
-  if (real.exit_code != 0 && too_busy(report)) GTEST_SKIP() << busy_message(report);
+  // Control quality is a real-time verdict: on a machine too busy for real time (the magnet can
+  // even fall, and the bridge then rightly fails the run: loss of control) the test says so.
+  if (too_busy(report)) GTEST_SKIP() << busy_message(report);
   ASSERT_EQ(real.exit_code, 0) << real.out << real.err;
   std::cout << "the emulator's report:\n" << report.dump(2) << "\n";
 
@@ -226,6 +227,7 @@ struct Interrupted {
   nlohmann::json report;
   CommandResult run;
   std::filesystem::path recording;
+  double signalled_at_s = -1;  // since the run started
 };
 
 Interrupted interrupt_controller(const TempDir& dir, int signal_number, int domain) {
@@ -252,6 +254,7 @@ Interrupted interrupt_controller(const TempDir& dir, int signal_number, int doma
                           }
                         });
   out.report = emulator.stop();
+  out.signalled_at_s = signalled_at;
   std::cout << "controller signalled " << signal_number << " at " << signalled_at
             << " s; the emulator's report:\n"
             << out.report.dump(2) << "\n";
@@ -279,11 +282,16 @@ std::optional<double> bridge_zeros_after_ms(const CommandResult& run) {
   return std::nullopt;
 }
 
-// The magnet fell before the controller was signalled (the bridge ended the run: loss of
-// control), on a machine too busy for real time: the run tested nothing of the signal.
+// The emulated magnet's control ended (it fell, or the command timeout tripped on a starved
+// controller; or the bridge ended the run: loss of control) before the controller was
+// signalled, on a machine too busy for real time: the run tested nothing of the signal. (The
+// emulator's clock started before the run's, so its time is the later of the two.)
 bool lost_before_the_signal(const Interrupted& r) {
+  const auto& control = r.report["control"];
+  const bool ended_early = control["duration_s"].is_number() && control["end_s"].is_number() &&
+                           control["end_s"].get<double>() < r.signalled_at_s;
   return too_busy(r.report) &&
-         (r.run.out + r.run.err).find("loss of control at") != std::string::npos;
+         (ended_early || (r.run.out + r.run.err).find("loss of control at") != std::string::npos);
 }
 
 void expect_the_rig_got_zeros(const Interrupted& r) {
@@ -398,7 +406,12 @@ TEST(Rig, AControllerPinnedAtTheDutyLimitIsALossOfControlZeroedAndFailed) {
   const std::string output = run.out + run.err;
   std::cout << "the emulator's report:\n" << report.dump(2) << "\n";
   EXPECT_EQ(run.exit_code, 1) << output;
-  EXPECT_FALSE(std::filesystem::exists(dir.path("rig.json")));  // no summary of a "complete" run
+  // The summary says it failed, and why: never a "complete" run that dropped the magnet.
+  const auto summary = read_json(dir.path("rig.json"));
+  EXPECT_EQ(summary["status"], "failed") << summary.dump(2);
+  EXPECT_NE(summary["message"].get<std::string>().find("loss of control at t = "),
+            std::string::npos)
+      << summary.dump(2);
   EXPECT_NE(output.find("run failed: process 'bridge' failed"), std::string::npos) << output;
   const auto at_s = number_after(run, "loss of control at t = ");
   ASSERT_TRUE(at_s.has_value()) << output;

@@ -126,12 +126,18 @@ class ParticipantHost::Impl final : public LockstepTask {
     InputListener(Impl& host, std::size_t index, const SignalCodec& codec)
         : host_(host), index_(index), codec_(codec), sample_(codec.make_sample()) {}
     void on_data_available(DataReader* reader) override {
-      SampleInfo info;
-      while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        Signal value;
-        const Stamp stamp = codec_.decode(sample_.get(), value);
-        host_.on_input(index_, stamp, std::move(value));
+      // An exception must not leave a DDS thread (std::terminate): it fails the participant.
+      try {
+        SampleInfo info;
+        while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
+          if (!info.valid_data) continue;
+          Signal value;
+          const Stamp stamp = codec_.decode(sample_.get(), value);
+          host_.on_input(index_, stamp, std::move(value));
+        }
+      } catch (const std::exception& error) {
+        host_.session_->fail("input '" + host_.component_.inputs()[index_].topic +
+                             "': " + error.what());
       }
     }
 
