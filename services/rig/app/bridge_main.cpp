@@ -19,6 +19,10 @@
 // command_timeouts in the summary); the rig gets zeros when the run ends however it ends, on
 // SIGINT/SIGTERM/SIGHUP/SIGQUIT, and on a crash signal (SIGSEGV, SIGABRT, …) from the signal
 // handler itself. SIGKILL cannot be caught: the firmware's own 1 s watchdog is the last line.
+// Loss of control: commands at ±duty_limit without a break for longer than
+// saturation_timeout_s (0.25 s) — the magnet is gone — zeros for the rest of the run, and the
+// run FAILED with the time. Writes to the line are non-blocking, bounded by the command
+// timeout: a rig that stops reading fails the run naming the device; nothing hangs.
 //
 // --probe opens the device, sends zeros, decodes --seconds (2) of records and prints what it
 // saw (records per second, alignment, first readings in mT) as JSON: a first check of a rig.
