@@ -305,6 +305,11 @@ TEST(Validation, RigBridge) {
               HasSubstr("rig_bridge.sensor_count"));
   EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" baud: 12345)txt")),
               HasSubstr("expected a termios speed"));
+  EXPECT_THAT(
+      error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" saturation_timeout_s: -0.1)txt")),
+      HasSubstr("rig_bridge.saturation_timeout_s"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" saturation_timeout_s: 100)txt")),
+              HasSubstr("rig_bridge.saturation_timeout_s: expected 0 (off) .. 60 s"));
 }
 
 TEST(Validation, SyntaxErrorsCarryLineAndField) {
