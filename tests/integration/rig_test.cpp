@@ -190,9 +190,19 @@ TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
        dir.path("rig.mcap").string(), "--summary-json", dir.path("rig.json").string()},
       seconds(180), [&](int, double) { rig_controller.look(); });
   const auto report = emulator.stop();
-  // Control quality is a real-time verdict: on a machine too busy for real time (the magnet can
-  // even fall, and the bridge then rightly fails the run: loss of control) the test says so.
-  if (too_busy(report)) GTEST_SKIP() << busy_message(report);
+  // Control quality is a real-time verdict: on a machine too busy for real time the magnet can
+  // fall (and the bridge then rightly fails the run: loss of control). Such a run says so
+  // instead of failing red; a run that held the magnet all the same is checked in full.
+  const auto& held = report["control"];
+  const bool held_it = real.exit_code == 0 && !held["dropped_while_controlled"].get<bool>() &&
+                       held["duration_s"].get<double>() > duration_s - 0.05 &&
+                       held["rms_lateral_last_0_5_s_mm"].get<double>() < 0.4;
+  const auto paced = [&] {
+    if (real.exit_code != 0) return false;
+    const auto& bridge = read_json(dir.path("rig.json"))["metrics"]["rig"]["bridge"];
+    return bridge["command_timeouts"] == 0 && bridge["steps_without_record"] == 0;
+  };
+  if ((!held_it || !paced()) && too_busy(report)) GTEST_SKIP() << busy_message(report);
   ASSERT_EQ(real.exit_code, 0) << real.out << real.err;
   std::cout << "the emulator's report:\n" << report.dump(2) << "\n";
 
@@ -280,6 +290,12 @@ std::optional<double> bridge_zeros_after_ms(const CommandResult& run) {
   return std::nullopt;
 }
 
+bool levitated_until_the_signal(const Interrupted& r) {
+  const auto& control = r.report["control"];
+  return control["duration_s"].is_number() && control["duration_s"].get<double>() > 1.0 &&
+         control["end_reason"] == "zero command";
+}
+
 void expect_the_rig_got_zeros(const Interrupted& r) {
   ASSERT_TRUE(r.report["zero_after_commands_ms"].is_number()) << r.report.dump(2);
   EXPECT_LT(r.report["zero_after_commands_ms"].get<double>(), 1000.0) << r.report.dump(2);
@@ -292,8 +308,8 @@ TEST(Rig, KillingTheControllerMidRunZeroesTheDutiesWithinTheCommandTimeout) {
   TempDir dir;
   const auto r = interrupt_controller(dir, SIGKILL, test_domain(62));
   // On a machine too busy for real time the magnet can fall (or the command timeout trip on a
-  // starved controller) before the signal: the run would test nothing of it.
-  if (too_busy(r.report)) GTEST_SKIP() << busy_message(r.report);
+  // starved controller) before the signal: then the run tested nothing of it.
+  if (!levitated_until_the_signal(r) && too_busy(r.report)) GTEST_SKIP() << busy_message(r.report);
   EXPECT_NE(r.run.exit_code, 0);  // the run failed, and says so
   EXPECT_NE(r.run.err.find("controller"), std::string::npos) << r.run.err;
   const auto after_ms = bridge_zeros_after_ms(r.run);
@@ -312,8 +328,8 @@ TEST(Rig, AStalledControllerTripsTheBridgesCommandTimeout) {
   TempDir dir;
   const auto r = interrupt_controller(dir, SIGSTOP, test_domain(63));
   // On a machine too busy for real time the magnet can fall (or the command timeout trip on a
-  // starved controller) before the signal: the run would test nothing of it.
-  if (too_busy(r.report)) GTEST_SKIP() << busy_message(r.report);
+  // starved controller) before the signal: then the run tested nothing of it.
+  if (!levitated_until_the_signal(r) && too_busy(r.report)) GTEST_SKIP() << busy_message(r.report);
   EXPECT_NE(r.run.exit_code, 0);
   const std::string output = r.run.out + r.run.err;
   EXPECT_NE(output.find("EVENT command timeout"), std::string::npos) << output;
