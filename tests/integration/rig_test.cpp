@@ -193,14 +193,21 @@ TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
   // Control quality is a real-time verdict: on a machine too busy for real time the magnet can
   // fall (and the bridge then rightly fails the run: loss of control). Such a run says so
   // instead of failing red; a run that held the magnet all the same is checked in full.
-  const auto& held = report["control"];
-  const bool held_it = real.exit_code == 0 && !held["dropped_while_controlled"].get<bool>() &&
-                       held["duration_s"].get<double>() > duration_s - 0.05 &&
-                       held["rms_lateral_last_0_5_s_mm"].get<double>() < 0.4;
+  const auto number_at = [](const nlohmann::json& json, const nlohmann::json::json_pointer& at,
+                            double otherwise) {
+    return json.contains(at) && json.at(at).is_number() ? json.at(at).get<double>() : otherwise;
+  };
+  using Pointer = nlohmann::json::json_pointer;
+  const bool held_it = real.exit_code == 0 &&
+                       report.contains(Pointer("/control/dropped_while_controlled")) &&
+                       !report.at(Pointer("/control/dropped_while_controlled")).get<bool>() &&
+                       number_at(report, Pointer("/control/duration_s"), 0.0) > duration_s - 0.05 &&
+                       number_at(report, Pointer("/control/rms_lateral_last_0_5_s_mm"), 1e9) < 0.4;
   const auto paced = [&] {
     if (real.exit_code != 0) return false;
-    const auto& bridge = read_json(dir.path("rig.json"))["metrics"]["rig"]["bridge"];
-    return bridge["command_timeouts"] == 0 && bridge["steps_without_record"] == 0;
+    const nlohmann::json run_summary = read_json(dir.path("rig.json"));
+    return number_at(run_summary, Pointer("/metrics/rig/bridge/command_timeouts"), 1) == 0 &&
+           number_at(run_summary, Pointer("/metrics/rig/bridge/steps_without_record"), 1) == 0;
   };
   if ((!held_it || !paced()) && too_busy(report)) GTEST_SKIP() << busy_message(report);
   ASSERT_EQ(real.exit_code, 0) << real.out << real.err;
