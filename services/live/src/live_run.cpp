@@ -119,8 +119,11 @@ class LiveRun::Impl {
       ready = view_.all_ready();
     }
     if (ready && !ready_seen_at_) ready_seen_at_ = SteadyClock::now();
+    // Producers hand over a batch every half window from step 0, which follows READY within
+    // milliseconds: one silent for 0.5 s after READY has none to give (a run without --live
+    // or --record). A late batch after that changes nothing: that producer is read by topic.
     if (options_.feed == Feed::kAuto && !fallback_checked_ && ready_seen_at_ &&
-        SteadyClock::now() - *ready_seen_at_ > std::chrono::seconds(2))
+        SteadyClock::now() - *ready_seen_at_ > std::chrono::milliseconds(500))
       fall_back_to_topics();
     if (SteadyClock::now() >= next_state_) {
       next_state_ = SteadyClock::now() + std::chrono::milliseconds(200);
