@@ -217,6 +217,7 @@ int run_distributed(const runtime::CommandLine& args, const scenario::LoadedScen
   launcher::SuperviseOptions supervise;
   supervise.services = launch.services;
   supervise.clock_here = launch.clock.has_value();
+  supervise.domain = settings.dds.domain_id;
   char result_template[] = "/tmp/maglev-run-result-XXXXXX";
   std::unique_ptr<RemoteProgress> remote;
   if (launch.clock) {

@@ -44,7 +44,7 @@ bool abnormal(const ChildProcess& child) {
 class Supervisor {
  public:
   Supervisor(const SuperviseOptions& options, ProgressLine& progress)
-      : options_(options), progress_(progress) {}
+      : options_(options), progress_(progress), janitor_("/dev/shm", options.domain) {}
 
   Outcome run() {
     for (const auto& command : options_.services) start(command, services_);

@@ -3,8 +3,10 @@
 // servers) and then the participants, forwards their output with a [name] prefix, draws the
 // clock's progress, stops everyone on a silent death or a signal, and says who failed.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,7 @@ struct SuperviseOptions {
   std::vector<Command> services;      // started first, stopped with SIGINT once the rest exited
   std::filesystem::path result_file;  // the clock's result (when the clock runs here)
   bool clock_here = true;
+  std::optional<std::uint32_t> domain;  // the launch's DDS domain: the shared-memory sweep's ports
   // Called every poll (≈ 50 ms) from the supervising thread: remote progress.
   std::function<void(ProgressLine&)> on_tick;
   // How the run ended as seen from outside (a host without the clock): "" or the abort reason.

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <regex>
 #include <system_error>
 
@@ -28,9 +29,27 @@ bool unlocked(const std::filesystem::path& lock_file) {
   return free;
 }
 
+// Younger than this, a lock file may belong to a participant that has not locked it yet.
+constexpr auto kMinimumAge = std::chrono::seconds(1);
+
+bool old_enough(const std::filesystem::path& file) {
+  std::error_code error;
+  const auto written = std::filesystem::last_write_time(file, error);
+  return !error && std::filesystem::file_time_type::clock::now() - written > kMinimumAge;
+}
+
+bool port_of_domain(const std::string& lock_name, std::uint32_t domain) {
+  // fastrtps_port<N>_el: N is one of the domain's RTPS ports.
+  const std::string digits = lock_name.substr(13, lock_name.size() - 16);
+  const unsigned long port = std::stoul(digits);
+  const unsigned long base = 7400UL + 250UL * domain;
+  return port >= base && port < base + 250UL;
+}
+
 }  // namespace
 
-ShmJanitor::ShmJanitor(std::filesystem::path dir) : dir_(std::move(dir)), before_(entries(dir_)) {}
+ShmJanitor::ShmJanitor(std::filesystem::path dir, std::optional<std::uint32_t> domain)
+    : dir_(std::move(dir)), before_(entries(dir_)), domain_(domain) {}
 
 std::size_t ShmJanitor::sweep() const {
   static const std::regex segment_lock("fastrtps_[0-9a-z]{16}_el");
@@ -41,7 +60,9 @@ std::size_t ShmJanitor::sweep() const {
     if (before_.count(name) > 0) continue;
     const bool segment = std::regex_match(name, segment_lock);
     const bool port = !segment && std::regex_match(name, port_lock);
-    if ((!segment && !port) || !unlocked(dir_ / name)) continue;
+    if (!segment && !port) continue;
+    if (port && domain_ && !port_of_domain(name, *domain_)) continue;
+    if (!old_enough(dir_ / name) || !unlocked(dir_ / name)) continue;
     const std::string base = name.substr(0, name.size() - 3);
     std::filesystem::remove(dir_ / base, ignored);
     std::filesystem::remove(dir_ / name, ignored);

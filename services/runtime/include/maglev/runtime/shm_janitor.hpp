@@ -3,10 +3,15 @@
 // (fastrtps_<16 hex> segments, fastrtps_port<N> ports, each with an "_el" lock file that its
 // owners hold locked). The launcher notes what is there before a launch and, once every child
 // has exited, removes what the launch added and nobody holds any more — the same test as
-// `fastdds shm clean`, restricted to files this launch could have made.
+// `fastdds shm clean`, restricted to files this launch could have made: ports of its own
+// domain only, and files at least a second old — another launch running beside it (another
+// domain, or one just starting) creates its files and then locks them, and a sweep that
+// locked one in between broke that participant's shared memory (seen in CI).
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -14,7 +19,10 @@ namespace maglev::runtime {
 
 class ShmJanitor {
  public:
-  explicit ShmJanitor(std::filesystem::path dir = "/dev/shm");
+  // `domain`: the launch's DDS domain (its ports are 7400 + 250 * domain + 0..249); unset:
+  // ports of any domain.
+  explicit ShmJanitor(std::filesystem::path dir = "/dev/shm",
+                      std::optional<std::uint32_t> domain = std::nullopt);
   // Removes the Fast DDS files that appeared since construction and whose lock is free;
   // returns how many segments and ports it removed.
   std::size_t sweep() const;
@@ -22,6 +30,7 @@ class ShmJanitor {
  private:
   std::filesystem::path dir_;
   std::set<std::string> before_;
+  std::optional<std::uint32_t> domain_;
 };
 
 }  // namespace maglev::runtime
