@@ -90,7 +90,7 @@ expect_exited_ok() {
     echo "   $line"
     [ "$line" = "$service exited 0" ] || bad=1
   done
-  ((bad == 0)) || fail "a container did not exit with 0"
+  ((bad == 0)) || { echo "FAIL: a container did not exit with 0" >&2; return 1; }
 }
 
 json_field() { python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' "$1" "$2"; }
@@ -106,8 +106,9 @@ run_bogie() {
   step "docker-compose up: $what"
   timeout 300 docker-compose -p "$project" "${compose_files[@]}" up --no-color "$@" \
     >"$work/compose.log" 2>&1 || { cat "$work/compose.log"; fail "docker-compose up ($what)"; }
-  grep -h "run complete: \|connected after" "$work/compose.log" | sed 's/^/   /'
-  expect_exited_ok "${services[@]}" || { cat "$work/compose.log"; exit 1; }
+  # (no such line is no error here: the container states below say what went wrong)
+  grep -h "run complete: \|connected after" "$work/compose.log" | sed 's/^/   /' || true
+  expect_exited_ok "${services[@]}" || { cat "$work/compose.log"; fail "a service failed"; }
   local recording=$MAGLEV_OUT/$MAGLEV_RECORDING summary=$MAGLEV_OUT/$MAGLEV_SUMMARY
   [ -s "$recording" ] || fail "no recording at $recording on the host"
   [ -s "$summary" ] || fail "no summary at $summary on the host"
