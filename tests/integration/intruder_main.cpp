@@ -137,7 +137,9 @@ int main(int argc, char** argv) {
                        std::chrono::duration<double>(args.number("for-s").value_or(60));
     std::uint64_t written = 0;
     std::int32_t max_matched = 0;
-    while (!g_stop && std::chrono::steady_clock::now() < until) {
+    // A refused writer leaves nothing to try: it goes at once (its participant would only add
+    // authentication handshakes to the run's).
+    while (forgery.writer != nullptr && !g_stop && std::chrono::steady_clock::now() < until) {
       if (forgery.writer != nullptr) {
         forgery.write_one(written++);
         PublicationMatchedStatus matched;

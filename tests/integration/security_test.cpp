@@ -10,6 +10,7 @@
 #include <iostream>
 #include <iterator>
 #include <memory>
+#include <sstream>
 
 #include "process_runner.hpp"
 
@@ -81,14 +82,12 @@ class Intruder {
   nlohmann::json stop() {
     process_->interrupt();
     const auto& r = process_->wait();
-    // Its report is its last line (Fast DDS logs its refusals on stdout before it).
-    const auto end = r.out.find_last_not_of('\n');
-    const auto begin = end == std::string::npos ? std::string::npos : r.out.rfind('\n', end);
-    const std::string last =
-        end == std::string::npos
-            ? std::string()
-            : r.out.substr(begin == std::string::npos ? 0 : begin + 1,
-                           end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+    // Its report is the last line that is a JSON object (Fast DDS logs its refusals on
+    // stdout around it).
+    std::string last;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("{\"", 0) == 0) last = line;
     try {
       return nlohmann::json::parse(last);
     } catch (const std::exception&) {
