@@ -33,15 +33,6 @@ std::string damped(const TempDir& dir, const std::string& duration) {
       .string();
 }
 
-// The digest of the scenario run in one process: what every distributed run must give.
-std::string fused_digest(const std::string& file, const TempDir& dir) {
-  const auto summary = dir.path("fused.json");
-  const auto r =
-      run_command(run_argv(file, 0, {"--fused", "--summary-json", summary.string()}), seconds(120));
-  if (r.exit_code != 0) throw std::runtime_error("fused run failed: " + r.err);
-  return read_json(summary)["digest"];
-}
-
 TEST(Deployment, TwoLaunchesOfOneScenarioOnOneDomainBothGiveTheSoloDigest) {
   TempDir dir;
   const auto file = damped(dir, "1.0");

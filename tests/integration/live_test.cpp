@@ -36,15 +36,6 @@ std::string digest_of(const fs::path& summary) {
   return read_json(summary)["digest"];
 }
 
-std::string fused_digest(const fs::path& scenario, TempDir& dir) {
-  const auto summary = dir.path("fused.json");
-  const auto fused = run_command({(bin_dir() / "maglev-run").string(), scenario.string(), "--fused",
-                                  "--summary-json", summary.string()},
-                                 seconds(120));
-  EXPECT_EQ(fused.exit_code, 0) << fused.err;
-  return digest_of(summary);
-}
-
 std::vector<std::string> live_run(const fs::path& scenario, const TempDir& dir,
                                   const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv = {(bin_dir() / "maglev-run").string(),

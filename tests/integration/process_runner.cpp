@@ -110,6 +110,15 @@ nlohmann::json read_json(const std::filesystem::path& path) {
   return nlohmann::json::parse(in);
 }
 
+std::string fused_digest(const std::filesystem::path& scenario, const TempDir& dir) {
+  const auto summary = dir.path("fused.json");
+  const auto r = run_command({(bin_dir() / "maglev-run").string(), scenario.string(), "--fused",
+                              "--summary-json", summary.string()},
+                             std::chrono::seconds(120));
+  if (r.exit_code != 0) throw std::runtime_error("fused run failed: " + r.err);
+  return read_json(summary)["digest"];
+}
+
 std::vector<int> find_processes(const std::vector<std::string>& needles) {
   std::vector<int> pids;
   for (const auto& entry : std::filesystem::directory_iterator("/proc")) {

@@ -48,6 +48,10 @@ CommandResult run_command(const std::vector<std::string>& argv, std::chrono::sec
 
 nlohmann::json read_json(const std::filesystem::path& path);
 
+// The digest of `scenario` run in one process (maglev-run --fused; its summary in `dir`):
+// what every distributed run of it must give. Throws when that run fails.
+std::string fused_digest(const std::filesystem::path& scenario, const TempDir& dir);
+
 // A command run on a thread of its own, for what runs beside the run under test; interrupt()
 // sends it SIGINT.
 class Background {

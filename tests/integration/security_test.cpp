@@ -54,12 +54,6 @@ Run run(const fs::path& scenario, const TempDir& dir, const std::string& tag,
   return out;
 }
 
-std::string fused_digest(const fs::path& scenario, const TempDir& dir) {
-  const auto r = run(scenario, dir, "fused", {"--fused"});
-  if (r.result.exit_code != 0) throw std::runtime_error("fused run failed: " + r.result.err);
-  return r.summary["digest"];
-}
-
 // One intruder: maglev-test-intruder forging `forge` on the launch (domain, session) until
 // stopped; `extra` adds its identity and topic.
 class Intruder {

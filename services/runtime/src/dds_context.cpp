@@ -26,10 +26,6 @@ namespace maglev::runtime {
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-std::string status_topic(std::string_view participant) {
-  return "maglev/control/status/" + std::string(participant);
-}
-
 namespace {
 namespace rtps = eprosima::fastrtps::rtps;
 using namespace maglev::deployment;

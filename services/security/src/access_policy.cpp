@@ -33,10 +33,6 @@ void check_topic(const scenario::ScenarioPlan& plan, const std::string& topic) {
 
 }  // namespace
 
-std::string status_topic(std::string_view name) {
-  return std::string(kStatusTopicPrefix) + std::string(name);
-}
-
 bool is_controller_kind(std::string_view kind) {
   return kind == "bogie_controller" || kind == "maggy_controller";
 }

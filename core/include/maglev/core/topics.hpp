@@ -2,6 +2,9 @@
 // Topic names. A port is bound to its topic by role, so whatever publishes "bogie/gaps" (the
 // simulated sensors or a rig bridge) feeds the same controller unchanged.
 
+#include <string>
+#include <string_view>
+
 namespace maglev::topics {
 inline constexpr const char* kBogieTruth = "bogie/truth";
 inline constexpr const char* kBogieGaps = "bogie/gaps";
@@ -19,4 +22,13 @@ inline constexpr const char* kMaggyPwm = "maggy/pwm_command";  // the controller
 inline constexpr const char* kMaggyCurrent = "maggy/solenoid_current";
 // The duties the rig's firmware reports as applied (published by the rig bridge).
 inline constexpr const char* kMaggyPwmApplied = "maggy/pwm_applied";
+
+// The lockstep control topics: the clock's grants, and one status topic per participant (with
+// DDS-Security, permissions let only participant NAME publish maglev/control/status/NAME, so a
+// status names who sent it).
+inline constexpr const char* kGrantTopic = "maglev/control/grant";
+inline constexpr const char* kStatusTopicPrefix = "maglev/control/status/";
+inline std::string status_topic(std::string_view participant) {
+  return kStatusTopicPrefix + std::string(participant);
+}
 }  // namespace maglev::topics

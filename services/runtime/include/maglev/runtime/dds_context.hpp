@@ -22,6 +22,7 @@
 #include <string>
 #include <string_view>
 
+#include "maglev/core/topics.hpp"
 #include "maglev/deployment/dds_settings.hpp"
 
 namespace maglev::runtime {
@@ -29,10 +30,8 @@ namespace maglev::runtime {
 using deployment::DdsSettings;
 using deployment::DiscoveryRole;
 
-inline constexpr const char* kGrantTopic = "maglev/control/grant";
-// Each participant reports on a topic of its own: with DDS-Security, permissions let only
-// participant NAME publish maglev/control/status/NAME, so a status names who sent it.
-std::string status_topic(std::string_view participant);
+using topics::kGrantTopic;
+using topics::status_topic;  // each participant reports on a topic of its own
 inline constexpr const char* kDataWriterProfile = "maglev_data_writer";
 inline constexpr const char* kDataReaderProfile = "maglev_data_reader";
 inline constexpr const char* kControlWriterProfile = "maglev_control_writer";

@@ -21,21 +21,21 @@
 #include <string_view>
 #include <vector>
 
+#include "maglev/core/topics.hpp"
 #include "maglev/scenario/plan.hpp"
 
 namespace maglev::security {
 
 inline constexpr const char* kClockIdentity = "clock";
 inline constexpr const char* kObserverIdentity = "observer";
-inline constexpr const char* kGrantTopic = "maglev/control/grant";
-inline constexpr const char* kStatusTopicPrefix = "maglev/control/status/";
+using topics::kGrantTopic;
+using topics::kStatusTopicPrefix;
 inline constexpr const char* kStatusTopicPattern = "maglev/control/status/*";
 inline constexpr const char* kControlTopicPattern = "maglev/control/*";
 inline constexpr const char* kAnyTopicPattern = "*";
 inline constexpr const char* kRunPartitionPattern = "maglev-run-*";
 
-// The status topic of participant `name`: maglev/control/status/NAME.
-std::string status_topic(std::string_view name);
+using topics::status_topic;  // maglev/control/status/NAME
 
 // Whether a participant kind commands actuators (its outputs are command topics).
 bool is_controller_kind(std::string_view kind);
