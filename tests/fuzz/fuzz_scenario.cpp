@@ -1,11 +1,14 @@
-// The scenario loader on arbitrary text, as maglev-run loads a file (parse, validate, plan):
-// a ScenarioError whose every diagnostic names a file and says what is wrong, or a loaded
-// scenario. (Loading has no side effects: it reads the text, and the files a plan needs, such as
-// a controller's design file, only to check them.)
+// The scenario loader on arbitrary text, as maglev-run loads a file (parse, validate, plan, then
+// build every model): a ScenarioError whose every diagnostic names a file and says what is
+// wrong, or a loaded scenario. (No side effects: models read files, such as a controller's
+// design file, only to check them.)
 #include <cstdint>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "fuzz_check.hpp"
+#include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -13,6 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto loaded = maglev::scenario::parse_scenario(text, "fuzz.pbtxt");
     MAGLEV_FUZZ_CHECK(loaded.text == text, "the loaded text differs from the input");
+    std::vector<std::string> everyone;
+    for (const auto& participant : loaded.plan.participants) everyone.push_back(participant.name);
+    maglev::scenario::check_components(loaded, everyone);
   } catch (const maglev::scenario::ScenarioError& error) {
     MAGLEV_FUZZ_CHECK(!error.diagnostics().empty(), "a scenario error without a diagnostic");
     for (const auto& diagnostic : error.diagnostics())

@@ -19,7 +19,9 @@
 #include <string>
 #include <thread>
 
+#include "maglev/bogie/topics.hpp"
 #include "maglev/core/topics.hpp"
+#include "maglev/maggy/topics.hpp"
 #include "maglev/runtime/cli.hpp"
 #include "maglev/runtime/dds_context.hpp"
 #include "maglev/runtime/process.hpp"

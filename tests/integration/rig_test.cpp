@@ -440,5 +440,41 @@ TEST(Rig, AControllerPinnedAtTheDutyLimitIsALossOfControlZeroedAndFailed) {
   EXPECT_EQ(report["watchdog_trips"], 0) << report.dump(2);  // the bridge zeroed them
 }
 
+// A second rig in a lab runs on its own topics: the scenario remaps the bridge and the
+// controller, and the bridge reads and writes the topics its ports were bound to.
+TEST(Rig, ARemappedRigRunsOnTheTopicsTheScenarioBoundItsPortsTo) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  Emulator emulator(dir);
+  std::string text;
+  {
+    std::ifstream in(emulated_scenario(dir, emulator.link(), design, 1.5));
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  for (const char* name : {"name: \"bridge\"", "name: \"controller\""}) {
+    const auto at = text.find(name);
+    ASSERT_NE(at, std::string::npos) << name;
+    text.insert(at + std::string(name).size(), " remap { from: \"maggy/\" to: \"bench2/\" }");
+  }
+  const auto rig = dir.write("remapped.pbtxt", text);
+  const auto recording = dir.path("rig.mcap");
+  const auto run = run_command({bin("maglev-run"), rig.string(), "--domain",
+                                std::to_string(test_domain(66)), "--record", recording.string()},
+                               seconds(120));
+  const auto report = emulator.stop();
+  if (run.exit_code != 0 && too_busy(report)) GTEST_SKIP() << busy_message(report);
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const auto info =
+      run_command({bin("maglev-rec"), "info", recording.string(), "--json"}, seconds(60));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  std::set<std::string> topics;
+  const nlohmann::json recorded = nlohmann::json::parse(info.out);
+  for (const auto& topic : recorded["topics"]) topics.insert(topic["topic"].get<std::string>());
+  EXPECT_EQ(topics,
+            (std::set<std::string>{"bench2/field", "bench2/pwm_applied", "bench2/pwm_command"}));
+  EXPECT_EQ(report["packets"]["malformed"], 0);
+}
+
 }  // namespace
 }  // namespace maglev::testing

@@ -13,10 +13,9 @@ const runtime::SignalCodec& codec_named(const std::string& type_name) {
   if (const auto* codec = registry::registry().find_codec(type_name)) return *codec;
   throw std::invalid_argument("type " + type_name + " does not exist in this build");
 }
-}  // namespace
 
-ReplaySource::ReplaySource(const ReplayConfig& config)
-    : topics_(config.topics), file_(config.file) {
+// The recording, checked against the replay's configuration and this build's types.
+Recording open_checked(const ReplayConfig& config) {
   if (config.topics.empty()) throw std::invalid_argument("replay: no topic to replay");
   Recording recording = [&] {
     try {
@@ -39,8 +38,18 @@ ReplaySource::ReplaySource(const ReplayConfig& config)
         "replay: " + config.file.string() + " was recorded as run " +
         std::to_string(recording.run_id()) + "; replay it in a run with the same id (run_id: " +
         std::to_string(recording.run_id()) + ") so its samples stay byte-identical");
+  return recording;
+}
+
+// One output per replayed topic, of its recorded type, in the configuration's order.
+struct ReplayedTopics {
   std::map<std::uint16_t, std::size_t> output_of_channel;
-  std::vector<const runtime::SignalCodec*> codecs;
+  std::vector<const runtime::SignalCodec*> codecs;  // per output
+};
+
+ReplayedTopics declare_replayed(PortList& ports, const Recording& recording,
+                                const ReplayConfig& config) {
+  ReplayedTopics replayed;
   for (const auto& name : config.topics) {
     const RecordedTopic& topic = [&]() -> const RecordedTopic& {
       try {
@@ -54,10 +63,28 @@ ReplaySource::ReplaySource(const ReplayConfig& config)
                                   std::to_string(topic.period_steps) +
                                   " steps; the replay participant's period_steps must be that");
     const auto& codec = codec_named(topic.type_name);
-    output_of_channel[topic.channel_id] = declare_output_of_type(name, codec.signal_type());
-    codecs.push_back(&codec);
-    samples_.emplace_back();
+    replayed.output_of_channel[topic.channel_id] = ports.output_of_type(name, codec.signal_type());
+    replayed.codecs.push_back(&codec);
   }
+  return replayed;
+}
+
+}  // namespace
+
+PortList ReplaySource::ports(const ReplayConfig& config) {
+  const Recording recording = open_checked(config);
+  PortList ports;
+  declare_replayed(ports, recording, config);
+  return ports;
+}
+
+ReplaySource::ReplaySource(const ReplayConfig& config)
+    : topics_(config.topics), file_(config.file) {
+  Recording recording = open_checked(config);
+  const ReplayedTopics replayed = declare_replayed(mutable_ports(), recording, config);
+  const auto& output_of_channel = replayed.output_of_channel;
+  const auto& codecs = replayed.codecs;
+  samples_.resize(codecs.size());
   std::vector<std::uint8_t> reencoded;
   std::vector<std::shared_ptr<void>> buffers;
   for (const auto* codec : codecs) buffers.push_back(codec->make_sample());

@@ -149,7 +149,7 @@ void check_controller(const sc::BallController& c, const KindContext& context, C
 void register_kinds(registry::Registry& registry) {
   using registry::make_kind;
   registry.add_kind(make_kind<sc::BallPlant>(
-      "ball_plant", "maglev-plant",
+      "ball_plant", "maglev-plant", registry::fixed_ports(&BallPlantComponent::declare_ports),
       [](const sc::BallPlant& plant, const KindContext&) {
         const BallParameters params = to_parameters(plant.parameters());
         return std::make_unique<BallPlantComponent>(
@@ -159,7 +159,7 @@ void register_kinds(registry::Registry& registry) {
       },
       check_plant));
   registry.add_kind(make_kind<sc::BallSensor>(
-      "ball_sensor", "maglev-sensors",
+      "ball_sensor", "maglev-sensors", registry::fixed_ports(&BallSensorComponent::declare_ports),
       [](const sc::BallSensor& s, const KindContext& context) {
         OpticalSensorParameters params;
         params.gain = s.gain();
@@ -177,6 +177,7 @@ void register_kinds(registry::Registry& registry) {
       check_sensor));
   registry.add_kind(make_kind<sc::BallAmplifier>(
       "ball_amplifier", "maglev-amplifier",
+      registry::fixed_ports(&BallAmplifierComponent::declare_ports),
       [](const sc::BallAmplifier& a, const KindContext&) {
         return std::make_unique<BallAmplifierComponent>(RlCoil(to_coil(a.coil())),
                                                         a.coil().inductance_h());
@@ -184,6 +185,7 @@ void register_kinds(registry::Registry& registry) {
       check_amplifier));
   registry.add_kind(make_kind<sc::BallController>(
       "ball_controller", "maglev-controller",
+      registry::fixed_ports(&BallControllerComponent::declare_ports),
       [](const sc::BallController& c, const KindContext&) {
         CoilParameters coil = to_coil(c.coil());
         BallParameters model = to_parameters(c.model());

@@ -21,11 +21,16 @@ void register_kinds(registry::Registry& registry) {
   registry.add_kind(make_kind<sc::BogiePlant>(
       "bogie_plant", "maglev-plant",
       [](const sc::BogiePlant& config, const KindContext&) {
+        return list_ports(&plant::BogiePlant::declare_ports,
+                          to_bogie_plant_config(config).coils.enabled);
+      },
+      [](const sc::BogiePlant& config, const KindContext&) {
         return std::make_unique<plant::BogiePlant>(to_bogie_plant_config(config));
       },
       check_bogie_plant_kind));
   registry.add_kind(make_kind<sc::GapSensors>(
       "gap_sensors", "maglev-sensors",
+      registry::fixed_ports(&sensors::GapSensorArray::declare_ports),
       [](const sc::GapSensors& config, const KindContext& context) {
         return std::make_unique<sensors::GapSensorArray>(to_gap_sensor_array_config(
             config, context.scenario.seed(), context.participant.name()));
@@ -33,12 +38,14 @@ void register_kinds(registry::Registry& registry) {
       check_gap_sensors_kind));
   registry.add_kind(make_kind<sc::CoilAmplifier>(
       "coil_amplifier", "maglev-amplifier",
+      registry::fixed_ports(&amplifier::CoilAmplifier::declare_ports),
       [](const sc::CoilAmplifier& config, const KindContext&) {
         return std::make_unique<amplifier::CoilAmplifier>(to_coil_amplifier_config(config));
       },
       check_coil_amplifier_kind));
   registry.add_kind(make_kind<sc::BogieController>(
       "bogie_controller", "maglev-controller",
+      registry::fixed_ports(&controller::BogieController::declare_ports),
       [](const sc::BogieController& config, const KindContext&) {
         return std::make_unique<controller::BogieController>(to_controller_parameters(config));
       },

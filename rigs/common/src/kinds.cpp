@@ -20,6 +20,17 @@ void check_replay(const scenario::Replay& replay, const KindContext& context, Co
     check.error(join_path(context.key, "topic"), "expected at least one topic to replay");
 }
 
+recording::ReplayConfig to_replay_config(const scenario::Replay& config,
+                                         const KindContext& context) {
+  recording::ReplayConfig replay;
+  replay.file = config.file();
+  replay.topics.assign(config.topic().begin(), config.topic().end());
+  replay.period_steps = context.participant.period_steps();
+  replay.base_step_ns = scenario::to_ns(context.scenario.base_step_s());
+  replay.run_id = context.scenario.run_id();
+  return replay;
+}
+
 }  // namespace
 
 void register_rig_common(Registry& registry) {
@@ -28,13 +39,10 @@ void register_rig_common(Registry& registry) {
   registry.add_kind(make_kind<scenario::Replay>(
       "replay", "maglev-replay",
       [](const scenario::Replay& config, const KindContext& context) {
-        recording::ReplayConfig replay;
-        replay.file = config.file();
-        replay.topics.assign(config.topic().begin(), config.topic().end());
-        replay.period_steps = context.participant.period_steps();
-        replay.base_step_ns = scenario::to_ns(context.scenario.base_step_s());
-        replay.run_id = context.scenario.run_id();
-        return std::make_unique<recording::ReplaySource>(replay);
+        return recording::ReplaySource::ports(to_replay_config(config, context));
+      },
+      [](const scenario::Replay& config, const KindContext& context) {
+        return std::make_unique<recording::ReplaySource>(to_replay_config(config, context));
       },
       check_replay));
 }

@@ -171,14 +171,6 @@ void check_maggy_controller_kind(const MaggyController& c, const registry::KindC
 void check_rig_bridge_kind(const RigBridge& bridge, const registry::KindContext& context,
                            ConfigCheck& check) {
   check_rig_bridge(check, context.scenario, context.participant, bridge, context.key);
-  // maglev-rig-bridge reads and writes the rig's own topics by name (services/rig/app): a remap
-  // would bind the plan's ports elsewhere than the process's.
-  if (context.participant.remap_size() > 0) {
-    const std::string participant_key = context.key.substr(0, context.key.rfind('.'));
-    check.error(registry::join_path(participant_key, "remap[0]"),
-                "a rig_bridge takes no remap: its topics are the rig's own (maggy/field, "
-                "maggy/pwm, …); remap the other participants instead");
-  }
 }
 
 }  // namespace maglev::rigs::maggy_rig

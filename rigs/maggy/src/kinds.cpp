@@ -22,13 +22,14 @@ void register_kinds(registry::Registry& registry) {
   using registry::make_kind;
   namespace sc = maglev::scenario;
   registry.add_kind(make_kind<sc::MaggyPlant>(
-      "maggy_plant", "maglev-plant",
+      "maggy_plant", "maglev-plant", registry::fixed_ports(&maggy::MaggyPlant::declare_ports),
       [](const sc::MaggyPlant& config, const KindContext&) {
         return std::make_unique<maggy::MaggyPlant>(to_maggy_plant_config(config));
       },
       check_maggy_plant_kind));
   registry.add_kind(make_kind<sc::FieldSensors>(
       "field_sensors", "maglev-sensors",
+      registry::fixed_ports(&field_sensors::FieldSensorArray::declare_ports),
       [](const sc::FieldSensors& config, const KindContext& context) {
         return std::make_unique<field_sensors::FieldSensorArray>(to_field_sensor_array_config(
             config, context.scenario.seed(), context.participant.name()));
@@ -36,12 +37,18 @@ void register_kinds(registry::Registry& registry) {
       check_field_sensors_kind));
   registry.add_kind(make_kind<sc::HBridgeAmplifier>(
       "hbridge_amplifier", "maglev-amplifier",
+      registry::fixed_ports(&hbridge::HBridgeAmplifier::declare_ports),
       [](const sc::HBridgeAmplifier& config, const KindContext&) {
         return std::make_unique<hbridge::HBridgeAmplifier>(to_hbridge_config(config));
       },
       check_hbridge_kind));
   registry.add_kind(make_kind<sc::MaggyController>(
       "maggy_controller", "maglev-controller",
+      // Without the design file: the ports depend only on the estimator mode.
+      [](const sc::MaggyController& config, const KindContext&) {
+        return list_ports(&maggy_controller::MaggyController::declare_ports,
+                          estimator_mode(config));
+      },
       [](const sc::MaggyController& config, const KindContext&) {
         return std::make_unique<maggy_controller::MaggyController>(
             to_maggy_controller_config(config));
@@ -49,7 +56,7 @@ void register_kinds(registry::Registry& registry) {
       check_maggy_controller_kind));
   // Ports only: the bridge is the maglev-rig-bridge process (it throws if stepped).
   auto bridge = make_kind<sc::RigBridge>(
-      "rig_bridge", "maglev-rig-bridge",
+      "rig_bridge", "maglev-rig-bridge", registry::fixed_ports(&rig::RigBridgePorts::declare_ports),
       [](const sc::RigBridge& config, const KindContext&) {
         return std::make_unique<rig::RigBridgePorts>(to_rig_bridge_config(config));
       },

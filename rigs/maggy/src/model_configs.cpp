@@ -81,6 +81,12 @@ hbridge::HBridgeAmplifierConfig to_hbridge_config(const HBridgeAmplifier& amplif
   return config;
 }
 
+maggy_controller::EstimatorMode estimator_mode(const MaggyController& controller) {
+  return controller.estimator() == MaggyController::FULL_STATE
+             ? maggy_controller::EstimatorMode::kFullState
+             : maggy_controller::EstimatorMode::kFieldSensors;
+}
+
 maggy_controller::MaggyControllerConfig to_maggy_controller_config(
     const MaggyController& controller) {
   maggy_controller::MaggyControllerConfig config;
@@ -90,9 +96,7 @@ maggy_controller::MaggyControllerConfig to_maggy_controller_config(
     throw std::invalid_argument(std::string(error.what()) +
                                 " (write it with: maglev-design --scenario THIS_SCENARIO)");
   }
-  config.mode = controller.estimator() == MaggyController::FULL_STATE
-                    ? maggy_controller::EstimatorMode::kFullState
-                    : maggy_controller::EstimatorMode::kFieldSensors;
+  config.mode = estimator_mode(controller);
   config.start = controller.initialise_from_first_reading()
                      ? maggy_controller::StartEstimate::kFitPosition
                      : maggy_controller::StartEstimate::kEquilibrium;

@@ -41,6 +41,7 @@
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
 #include "maglev/runtime/run_monitor.hpp"
+#include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/scenario.hpp"
 #include "maglev/security/access_policy.hpp"
 #include "maglev/security/check.hpp"
@@ -344,6 +345,11 @@ int run_distributed(const LaunchOptions& args, const scenario::LoadedScenario& l
     print_commands(launch);
     return ExitCode::kExitOk;
   }
+  // Every model this host starts, built once here: a rejected configuration (a missing design
+  // file, a plant below its rail) is reported before any process starts.
+  std::vector<std::string> starting;
+  for (const launcher::Command& command : launch.participants) starting.push_back(command.name);
+  scenario::check_components(loaded, starting);
   if (!settings.dds.security_dir.empty())
     check_security_here(launch, settings.dds.security_dir, args.live.has_value());
 

@@ -38,7 +38,6 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/model_configs.hpp"
 #include "maglev/maggy/signals.hpp"
 #include "maglev/participant/guarded_main.hpp"
@@ -101,12 +100,12 @@ void add_bridge_options(CLI::App& app, BridgeOptions& options) {
 // The gcd of the periods of maggy/field's readers (rig_bridge.hpp, BridgeSetup::lead_stride):
 // 1 unless the bridge steps every sample and nobody reads the field in step order.
 std::uint32_t lead_stride(const scenario::ScenarioPlan& plan,
-                          const scenario::ParticipantPlan& bridge,
+                          const scenario::ParticipantPlan& bridge, const std::string& field_topic,
                           const participant::RunSettings& settings) {
   if (bridge.period_steps != 1) return 1;
   if (settings.record && !settings.record->batched)
     return 1;  // the recorder reads the topic in order
-  const auto readers = plan.consumers_of_topic.find(topics::kMaggyField);
+  const auto readers = plan.consumers_of_topic.find(field_topic);
   if (readers == plan.consumers_of_topic.end() || readers->second.empty()) return 1;
   std::uint32_t stride = 0;
   for (const auto& reader : readers->second)
@@ -263,7 +262,12 @@ int bridge(const BridgeOptions& args) {
   }
   for (const auto& input : me.inputs)
     setup.expected_writers.push_back(plan.producer_of_topic.at(input.topic));
-  setup.lead_stride = lead_stride(plan, me, settings);
+  // The plan's ports of this participant are RigBridgePorts' as the scenario bound them.
+  PortList scratch;
+  const auto ports = rig::RigBridgePorts::declare_ports(scratch);
+  setup.topics = {me.outputs.at(ports.field.index).topic, me.outputs.at(ports.applied.index).topic,
+                  me.inputs.at(ports.command.index).topic};
+  setup.lead_stride = lead_stride(plan, me, setup.topics.field, settings);
   setup.config = rigs::maggy_rig::to_rig_bridge_config(message->rig_bridge());
   // The command line overrides the scenario (a lab's device path, a first cautious run).
   auto& config = setup.config;

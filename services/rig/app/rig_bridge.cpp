@@ -10,7 +10,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <limits>
 
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/signals.hpp"
 #include "maglev/runtime/participant_host.hpp"
 
@@ -49,7 +48,7 @@ class RigBridge::CommandListener final : public DataReaderListener {
         bridge_.on_command(stamp, value.get<PwmDuties>());
       }
     } catch (const std::exception& error) {
-      bridge_.zeros_then_fail(std::string("on a command from ") + topics::kMaggyPwm + ": " +
+      bridge_.zeros_then_fail("on a command from " + bridge_.setup_.topics.command + ": " +
                               error.what());
     }
   }
@@ -66,9 +65,8 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
       decoder_(rig::decoder_options(setup_.config)),
       timeline_(setup_.base_step_ns, setup_.period_steps),
       stream_timeline_(setup_.config.sample_period_ns),
-      publisher_(setup_.settings.dds.run_id,
-                 {{topics::kMaggyField, signal_type<FieldReadings>()},
-                  {topics::kMaggyPwmApplied, signal_type<PwmDuties>()}}),
+      publisher_(setup_.settings.dds.run_id, {{setup_.topics.field, signal_type<FieldReadings>()},
+                                              {setup_.topics.applied, signal_type<PwmDuties>()}}),
       gate_(rig::gate_options(setup_.config)),
       listener_(std::make_unique<CommandListener>(*this)) {
   // Only the field feeds the summary: the controller's observer owns the "pwm" section.
@@ -80,8 +78,8 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
   writers_ = runtime::create_output_writers(*dds_, publisher_);
   const auto& command_codec = runtime::codec_for<PwmDuties>();
   readers_.emplace_back(
-      topics::kMaggyPwm,
-      dds_->create_reader(dds_->topic(topics::kMaggyPwm, command_codec.make_type_support()),
+      setup_.topics.command,
+      dds_->create_reader(dds_->topic(setup_.topics.command, command_codec.make_type_support()),
                           runtime::kDataReaderProfile, listener_.get(),
                           StatusMask::data_available()));
   batches_ = runtime::make_sample_batch_writer(*dds_, setup_.name, settings.dds.run_id,

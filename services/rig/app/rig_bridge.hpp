@@ -62,6 +62,12 @@ struct BridgeSetup {
   // of a burst without waiting for the four before it, and the others after its answer.
   std::uint32_t lead_stride = 1;
   rig::RigBridgeConfig config;
+  // The topics of its ports, as the scenario bound them (RigBridgePorts, remapped).
+  struct Topics {
+    std::string field;    // FieldReadings out
+    std::string applied;  // PwmDuties applied, out
+    std::string command;  // PwmDuties from the controller, in
+  } topics;
 };
 
 class RigBridge final : public runtime::LockstepTask {

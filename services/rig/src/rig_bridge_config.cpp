@@ -5,8 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 
 namespace maglev::rig {
 
@@ -88,11 +88,15 @@ PwmDuties to_applied_duties(const RigRecord& record, std::uint32_t flags) {
   return duties;
 }
 
+RigBridgePorts::Ports RigBridgePorts::declare_ports(PortList& ports) {
+  return {ports.output<FieldReadings>(topics::kMaggyField),
+          ports.output<PwmDuties>(topics::kMaggyPwmApplied),
+          ports.input<PwmDuties>(topics::kMaggyPwm, Feedthrough::kNone)};
+}
+
 RigBridgePorts::RigBridgePorts(const RigBridgeConfig& config) : config_(config) {
   validate(config_);
-  declare_output<FieldReadings>(topics::kMaggyField);
-  declare_output<PwmDuties>(topics::kMaggyPwmApplied);
-  declare_input<PwmDuties>(topics::kMaggyPwm, Feedthrough::kNone);
+  declare_ports(mutable_ports());
 }
 
 void RigBridgePorts::output(const StepContext&, const InputFrame&, OutputFrame&) {

@@ -1,6 +1,8 @@
 #include "maglev/scenario/component_factory.hpp"
 
+#include <algorithm>
 #include <map>
+#include <type_traits>
 
 #include "internal.hpp"
 #include "maglev/registry/registry.hpp"
@@ -15,8 +17,13 @@ const google::protobuf::FieldDescriptor* component_field(const Participant& part
   return participant.GetReflection()->GetOneofFieldDescriptor(participant, oneof);
 }
 
-std::unique_ptr<Component> instantiate(const Participant& participant, const Scenario& scenario,
-                                       std::size_t index) {
+struct KindOf {
+  const registry::ParticipantKind& kind;
+  const google::protobuf::Message& config;
+  registry::KindContext context;
+};
+
+KindOf kind_of(const Participant& participant, const Scenario& scenario, std::size_t index) {
   const auto* field = component_field(participant);
   if (field == nullptr)
     throw std::invalid_argument("participant '" + participant.name() + "' has no component");
@@ -24,9 +31,56 @@ std::unique_ptr<Component> instantiate(const Participant& participant, const Sce
   if (kind == nullptr)
     throw std::invalid_argument("component kind '" + field->name() +
                                 "' is in the scenario schema but no rig registers it");
-  const registry::KindContext context{scenario, participant,
-                                      join_path(participant_key(index), field->name())};
-  return kind->make(participant.GetReflection()->GetMessage(participant, field), context);
+  return {*kind,
+          participant.GetReflection()->GetMessage(participant, field),
+          {scenario, participant, join_path(participant_key(index), field->name())}};
+}
+
+// The scenario's bindings, applied one after another (validate() checked their names), to a
+// component or to a kind's port list.
+template <class Ported>
+void apply_remaps(Ported& ported, const Scenario& scenario, const SourceMap& locations,
+                  const std::string& file, std::size_t index) {
+  const Participant& participant = scenario.participant(static_cast<int>(index));
+  for (int r = 0; r < participant.remap_size(); ++r) {
+    const TopicRemap& remap = participant.remap(r);
+    if (ported.remap_topic(remap.from(), remap.to()) > 0) continue;
+    std::string topics;
+    for (const auto* ports : {&ported.inputs(), &ported.outputs()})
+      for (const PortDecl& port : *ports) topics += (topics.empty() ? "" : ", ") + port.topic;
+    DiagnosticSink sink(file, scenario, locations);
+    sink.error(join_path(participant_key(index), "remap[" + std::to_string(r) + "].from"),
+               "no port of this " + std::string(component_kind(participant)) + " is on topic '" +
+                   remap.from() + "': its ports are on " + topics);
+    throw ScenarioError(sink.diagnostics());
+  }
+}
+
+// Runs `make` for participant `index`; a configuration the kind or its model rejects becomes a
+// ScenarioError at the participant's location.
+template <class Make>
+auto at_participant(const Scenario& scenario, const SourceMap& locations, const std::string& file,
+                    std::size_t index, Make make) {
+  const auto rejected = [&](const std::exception& error) {
+    DiagnosticSink sink(file, scenario, locations);
+    sink.error(participant_key(index), std::string("invalid configuration: ") + error.what());
+    return ScenarioError(sink.diagnostics());
+  };
+  try {
+    const KindOf of = kind_of(scenario.participant(static_cast<int>(index)), scenario, index);
+    auto made = make(of);
+    if constexpr (std::is_same_v<decltype(made), PortList>)
+      apply_remaps(made, scenario, locations, file, index);
+    else
+      apply_remaps(*made, scenario, locations, file, index);
+    return made;
+  } catch (const std::invalid_argument& error) {
+    throw rejected(error);
+  } catch (const std::domain_error& error) {
+    throw rejected(error);
+  } catch (const ModelError& error) {
+    throw rejected(error);
+  }
 }
 
 }  // namespace
@@ -50,11 +104,13 @@ std::string producer_kind_hint(std::string_view topic) {
       Participant prototype;
       prototype.GetReflection()->MutableMessage(&prototype, oneof->field(f));
       try {
-        const auto component = instantiate(prototype, Scenario(), 0);
-        for (const PortDecl& port : component->outputs())
+        const Scenario none;
+        const KindOf of = kind_of(prototype, none, 0);
+        const PortList ports = of.kind.ports(of.config, of.context);
+        for (const PortDecl& port : ports.outputs())
           kinds.emplace(port.topic, std::string(component_kind(prototype)));
       } catch (const std::exception&) {
-        // A kind whose defaults do not construct gives no hint; the error stands without it.
+        // A kind whose defaults list no ports gives no hint; the error stands without it.
       }
     }
     return kinds;
@@ -65,35 +121,14 @@ std::string producer_kind_hint(std::string_view topic) {
 
 std::unique_ptr<Component> make_component_at(const Scenario& scenario, const SourceMap& locations,
                                              const std::string& file, std::size_t index) {
-  const Participant& participant = scenario.participant(static_cast<int>(index));
-  const auto rejected = [&](const std::exception& error) {
-    DiagnosticSink sink(file, scenario, locations);
-    sink.error(participant_key(index), std::string("invalid configuration: ") + error.what());
-    return ScenarioError(sink.diagnostics());
-  };
-  try {
-    auto component = instantiate(participant, scenario, index);
-    // The scenario's bindings, applied one after another (validate() checked their names).
-    for (int r = 0; r < participant.remap_size(); ++r) {
-      const TopicRemap& remap = participant.remap(r);
-      if (component->remap_topic(remap.from(), remap.to()) > 0) continue;
-      std::string topics;
-      for (const auto* ports : {&component->inputs(), &component->outputs()})
-        for (const PortDecl& port : *ports) topics += (topics.empty() ? "" : ", ") + port.topic;
-      DiagnosticSink sink(file, scenario, locations);
-      sink.error(join_path(participant_key(index), "remap[" + std::to_string(r) + "].from"),
-                 "no port of this " + std::string(component_kind(participant)) + " is on topic '" +
-                     remap.from() + "': its ports are on " + topics);
-      throw ScenarioError(sink.diagnostics());
-    }
-    return component;
-  } catch (const std::invalid_argument& error) {
-    throw rejected(error);
-  } catch (const std::domain_error& error) {
-    throw rejected(error);
-  } catch (const ModelError& error) {
-    throw rejected(error);
-  }
+  return at_participant(scenario, locations, file, index,
+                        [](const KindOf& of) { return of.kind.make(of.config, of.context); });
+}
+
+PortList ports_at(const Scenario& scenario, const SourceMap& locations, const std::string& file,
+                  std::size_t index) {
+  return at_participant(scenario, locations, file, index,
+                        [](const KindOf& of) { return of.kind.ports(of.config, of.context); });
 }
 
 }  // namespace detail
@@ -105,6 +140,24 @@ std::unique_ptr<maglev::Component> make_component(const LoadedScenario& loaded,
     loaded.plan.participant(participant_name);  // throws the "unknown participant" error
   }
   return detail::make_component_at(loaded.scenario, loaded.locations, loaded.file_label, index);
+}
+
+}  // namespace maglev::scenario
+
+namespace maglev::scenario {
+
+void check_components(const LoadedScenario& loaded, std::span<const std::string> participants) {
+  std::vector<Diagnostic> diagnostics;
+  for (std::size_t i = 0; i < loaded.plan.participants.size(); ++i) {
+    const std::string& name = loaded.plan.participants[i].name;
+    if (std::find(participants.begin(), participants.end(), name) == participants.end()) continue;
+    try {
+      detail::make_component_at(loaded.scenario, loaded.locations, loaded.file_label, i);
+    } catch (const ScenarioError& error) {
+      diagnostics.insert(diagnostics.end(), error.diagnostics().begin(), error.diagnostics().end());
+    }
+  }
+  if (!diagnostics.empty()) throw ScenarioError(std::move(diagnostics));
 }
 
 }  // namespace maglev::scenario

@@ -73,7 +73,12 @@ std::string producer_kind_hint(std::string_view topic);
 std::unique_ptr<Component> make_component_at(const Scenario& scenario, const SourceMap& locations,
                                              const std::string& file, std::size_t index);
 
-// Throws ScenarioError with the wiring problems.
+// Participant `index`'s ports, remapped, from its kind without building its model; a
+// configuration the kind rejects becomes a ScenarioError at the participant's location.
+PortList ports_at(const Scenario& scenario, const SourceMap& locations, const std::string& file,
+                  std::size_t index);
+
+// Throws ScenarioError with the wiring problems. Builds no model (see ports_at).
 ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,
                         const std::string& file);
 

@@ -163,7 +163,7 @@ ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,
   plan.base_step_ns = to_ns(scenario.base_step_s());
   plan.total_steps = to_steps(scenario.duration_s(), plan.base_step_ns);
 
-  // Instantiate each participant once for its declared ports (components are pure and cheap).
+  // Each participant's declared ports, from its kind: no model is built here.
   for (int i = 0; i < scenario.participant_size(); ++i) {
     const Participant& participant = scenario.participant(i);
     ParticipantPlan entry;
@@ -172,10 +172,9 @@ ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,
     entry.kind = component_kind(participant);
     entry.executable = executable_for_kind(entry.kind);
     try {
-      const auto component =
-          make_component_at(scenario, locations, file, static_cast<std::size_t>(i));
-      entry.inputs = component->inputs();
-      entry.outputs = component->outputs();
+      const PortList ports = ports_at(scenario, locations, file, static_cast<std::size_t>(i));
+      entry.inputs = ports.inputs();
+      entry.outputs = ports.outputs();
     } catch (const ScenarioError& error) {
       // Re-reported through the sink so that every problem is listed together.
       for (const Diagnostic& diagnostic : error.diagnostics()) sink.add(diagnostic);

@@ -12,7 +12,7 @@
 #include <type_traits>
 
 #include "maglev/bogie/signals.hpp"
-#include "maglev/core/topics.hpp"
+#include "maglev/bogie/topics.hpp"
 
 namespace maglev::amplifier {
 namespace {

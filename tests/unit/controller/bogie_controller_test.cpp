@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "maglev/bogie/signals.hpp"
-#include "maglev/core/topics.hpp"
+#include "maglev/bogie/topics.hpp"
 
 namespace maglev::controller {
 namespace {

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "maglev/core/rng.hpp"
-#include "maglev/core/topics.hpp"
 #include "maglev/field_sensors/field_sensor_array.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 
 namespace maglev::field_sensors {
 namespace {

@@ -6,9 +6,9 @@
 #include <span>
 #include <stdexcept>
 
-#include "maglev/core/topics.hpp"
 #include "maglev/hbridge/hbridge_amplifier.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 
 namespace maglev::hbridge {
 namespace {

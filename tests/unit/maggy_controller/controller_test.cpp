@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "design_cli.hpp"
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 #include "maglev/maggy_controller/maggy_controller.hpp"
 
 namespace maglev::maggy_controller {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "maglev/bogie/signals.hpp"
-#include "maglev/core/topics.hpp"
+#include "maglev/bogie/topics.hpp"
 
 namespace maglev::plant {
 namespace {

@@ -11,8 +11,8 @@
 
 #include "maglev/bogie/model_configs.hpp"
 #include "maglev/bogie/signals.hpp"
+#include "maglev/bogie/topics.hpp"
 #include "maglev/core/rng.hpp"
-#include "maglev/core/topics.hpp"
 #include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/scenario.hpp"
 
@@ -181,16 +181,25 @@ TEST(MakeComponent, UnknownParticipantThrows) {
 TEST(MakeComponent, ModelRejectionBecomesScenarioErrorAtTheParticipant) {
   // Valid field by field, but the initial offset puts the poles below the rail: the plant's
   // constructor rejects it.
-  try {
-    parse_scenario(R"txt(name: "sunk"
+  // Loading builds no model: the plan lists the kind's declared ports.
+  const LoadedScenario loaded = parse_scenario(R"txt(name: "sunk"
 base_step_s: 1e-4
 duration_s: 1
 participant {
   name: "plant"
   bogie_plant { initial { z_m: -1.0 } }
 }
+participant {
+  name: "sensors"
+  gap_sensors {}
+}
 )txt",
-                   "sunk.pbtxt");
+                                               "sunk.pbtxt");
+  const std::vector<std::string> sensors_only{"sensors"};
+  EXPECT_NO_THROW(check_components(loaded, sensors_only));
+  try {
+    const std::vector<std::string> both{"plant", "sensors"};
+    check_components(loaded, both);
     FAIL() << "expected a ScenarioError";
   } catch (const ScenarioError& error) {
     const std::string text = error.what();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/scenario.hpp"
 
 namespace maglev::scenario {
@@ -31,6 +32,52 @@ std::vector<std::filesystem::path> shipped_scenarios() {
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+bool same_ports(const std::vector<PortDecl>& a, const std::vector<PortDecl>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const PortDecl& x, const PortDecl& y) {
+                      return x.topic == y.topic && x.signal_type == y.signal_type &&
+                             x.feedthrough == y.feedthrough;
+                    });
+}
+
+// The plan lists each participant's ports from its kind, without the model; the model the
+// process builds must declare exactly those (the same declare_ports, remapped the same way).
+TEST(ShippedScenarios, ThePlansPortsAreTheBuiltComponentsPorts) {
+  for (const auto& file : shipped_scenarios()) {
+    SCOPED_TRACE(file.string());
+    const LoadedScenario loaded = load_scenario(file);
+    for (const ParticipantPlan& participant : loaded.plan.participants) {
+      SCOPED_TRACE(participant.name);
+      if (participant.kind == "rig_bridge") continue;  // ports only, built by its process
+      const auto component = make_component(loaded, participant.name);
+      EXPECT_TRUE(same_ports(component->inputs(), participant.inputs));
+      EXPECT_TRUE(same_ports(component->outputs(), participant.outputs));
+    }
+  }
+}
+
+// Maggy's scenarios plan without their controllers' design files (a host that runs only the
+// plant needs none); building the controller is what needs it.
+TEST(ShippedScenarios, MaggyScenariosPlanWithoutTheirDesignFiles) {
+  int planned = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSourceDir / "scenarios")) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    std::ifstream in(entry.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    if (text.find("maggy_controller {") == std::string::npos) continue;
+    SCOPED_TRACE(entry.path().string());
+    LoadedScenario loaded;
+    ASSERT_NO_THROW(loaded = load_scenario(entry.path()));
+    const ParticipantPlan& controller = loaded.plan.participant("controller");
+    EXPECT_EQ(controller.kind, "maggy_controller");
+    EXPECT_FALSE(controller.inputs.empty());
+    ASSERT_EQ(controller.outputs.size(), 1U);
+    EXPECT_EQ(controller.outputs[0].topic, "maggy/pwm_command");
+    ++planned;
+  }
+  EXPECT_GE(planned, 3);
 }
 
 // The error text of loading `file`, or a failure when it loads.

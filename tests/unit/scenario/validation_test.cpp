@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/scenario.hpp"
 
 namespace maglev::scenario {
@@ -33,7 +34,11 @@ std::vector<Diagnostic> diagnostics_of(std::string_view text) {
 std::string error_of(std::string_view participants) {
   const std::string text = std::string(kHeader) + std::string(participants);
   try {
-    parse_scenario(text, "t.pbtxt");
+    // As maglev-run loads it: parse, validate, plan, then build every model.
+    const LoadedScenario loaded = parse_scenario(text, "t.pbtxt");
+    std::vector<std::string> everyone;
+    for (const auto& participant : loaded.plan.participants) everyone.push_back(participant.name);
+    check_components(loaded, everyone);
   } catch (const ScenarioError& error) {
     return error.what();
   }
@@ -324,11 +329,35 @@ TEST(Validation, RigBridge) {
       HasSubstr("rig_bridge.saturation_timeout_s"));
   EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" saturation_timeout_s: 100)txt")),
               HasSubstr("rig_bridge.saturation_timeout_s: expected 0 (off) .. 60 s"));
-  // The bridge process uses the rig's topics by name: a remap is refused at its line.
-  EXPECT_THAT(
-      error_of(real_time + "\nparticipant { name: \"bridge\" period_steps: 2 remap { from: " +
-               "\"maggy/\" to: \"left/\" } rig_bridge { device: \"/dev/ttyACM0\" } }"),
-      HasSubstr(":5:46: participant[0] \"bridge\" remap[0]: a rig_bridge takes no remap"));
+}
+
+TEST(Plan, ARemappedRigAndItsControllerArePlannedWithoutTheirModels) {
+  // A second rig on its own topics: the bridge and the controller both remapped. The plan lists
+  // their ports without building either model, so the missing design file is no error here
+  // (maglev-run's check_components reports it before starting the controller).
+  const LoadedScenario loaded = parse_scenario(std::string(kHeader) + R"txt(
+lockstep { mode: REAL_TIME }
+participant { name: "bridge" period_steps: 2 remap { from: "maggy/" to: "left/" }
+              rig_bridge { device: "/dev/ttyACM0" } }
+participant { name: "c" period_steps: 2 remap { from: "maggy/" to: "left/" }
+              maggy_controller { design_file: "d.json" } }
+)txt",
+                                               "t.pbtxt");
+  const ParticipantPlan& bridge = loaded.plan.participant("bridge");
+  ASSERT_EQ(bridge.outputs.size(), 2U);
+  EXPECT_EQ(bridge.outputs[0].topic, "left/field");
+  EXPECT_EQ(bridge.outputs[1].topic, "left/pwm_applied");
+  ASSERT_EQ(bridge.inputs.size(), 1U);
+  EXPECT_EQ(bridge.inputs[0].topic, "left/pwm_command");
+  EXPECT_EQ(loaded.plan.producer_of_topic.at("left/pwm_command"), "c");
+  EXPECT_EQ(loaded.plan.consumers_of_topic.at("left/field"), std::vector<std::string>{"c"});
+  const std::vector<std::string> controller{"c"};
+  try {
+    check_components(loaded, controller);
+    FAIL() << "expected the missing design file";
+  } catch (const ScenarioError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("cannot read controller design file"));
+  }
 }
 
 TEST(Validation, SyntaxErrorsCarryLineAndField) {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "maglev/bogie/signals.hpp"
+#include "maglev/bogie/topics.hpp"
 #include "maglev/core/rng.hpp"
-#include "maglev/core/topics.hpp"
 
 namespace maglev::sensors {
 namespace {

@@ -21,27 +21,10 @@
 #include <string_view>
 #include <vector>
 
+#include "maglev/core/ports.hpp"
 #include "maglev/core/signal.hpp"
 
 namespace maglev {
-
-enum class Feedthrough { kDirect, kNone };
-
-struct PortDecl {
-  std::string topic;                               // the DDS topic this port is bound to
-  SignalTypeId signal_type = nullptr;              // what its samples are
-  Feedthrough feedthrough = Feedthrough::kDirect;  // inputs only
-};
-
-template <class T>
-struct InputPort {
-  std::size_t index;
-};
-
-template <class T>
-struct OutputPort {
-  std::size_t index;
-};
 
 struct StepContext {
   std::uint64_t step = 0;      // base-step index k
@@ -100,25 +83,13 @@ class Component {
   Component(const Component&) = delete;
   Component& operator=(const Component&) = delete;
 
-  const std::vector<PortDecl>& inputs() const { return inputs_; }
-  const std::vector<PortDecl>& outputs() const { return outputs_; }
+  const std::vector<PortDecl>& inputs() const { return ports_.inputs(); }
+  const std::vector<PortDecl>& outputs() const { return ports_.outputs(); }
+  const PortList& ports() const { return ports_; }
 
-  // Binds every port on topic `from` to topic `to` instead (the scenario's remap: ports are
-  // bound to topics outside the model). A `from` ending in '/' is a prefix: "ball/" -> "left/"
-  // rebinds "ball/truth" to "left/truth". Returns how many ports it rebound.
+  // The scenario's remap (PortList::remap_topic). Returns how many ports it rebound.
   std::size_t remap_topic(std::string_view from, const std::string& to) {
-    const bool prefix = !from.empty() && from.back() == '/';
-    std::size_t rebound = 0;
-    for (auto* ports : {&inputs_, &outputs_})
-      for (PortDecl& port : *ports)
-        if (port.topic == from) {
-          port.topic = to;
-          ++rebound;
-        } else if (prefix && port.topic.starts_with(from)) {
-          port.topic = to + port.topic.substr(from.size());
-          ++rebound;
-        }
-    return rebound;
+    return ports_.remap_topic(from, to);
   }
 
   virtual void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) = 0;
@@ -127,26 +98,25 @@ class Component {
  protected:
   Component() = default;
 
+  // Where a component's declare_ports(PortList&, …) puts its ports (see ports.hpp).
+  PortList& mutable_ports() { return ports_; }
+
   template <class T>
   InputPort<T> declare_input(std::string topic, Feedthrough feedthrough = Feedthrough::kDirect) {
-    inputs_.push_back({std::move(topic), signal_type<T>(), feedthrough});
-    return {inputs_.size() - 1};
+    return ports_.input<T>(std::move(topic), feedthrough);
   }
   template <class T>
   OutputPort<T> declare_output(std::string topic) {
-    outputs_.push_back({std::move(topic), signal_type<T>(), Feedthrough::kDirect});
-    return {outputs_.size() - 1};
+    return ports_.output<T>(std::move(topic));
   }
   // An output whose signal type is known only at run time (a replayed topic); set it with
   // OutputFrame::set_value. Returns its index.
   std::size_t declare_output_of_type(std::string topic, SignalTypeId type) {
-    outputs_.push_back({std::move(topic), type, Feedthrough::kDirect});
-    return outputs_.size() - 1;
+    return ports_.output_of_type(std::move(topic), type);
   }
 
  private:
-  std::vector<PortDecl> inputs_;
-  std::vector<PortDecl> outputs_;
+  PortList ports_;
 };
 
 }  // namespace maglev

@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "maglev/bogie/signals.hpp"
-#include "maglev/core/topics.hpp"
+#include "maglev/bogie/topics.hpp"
 
 namespace maglev::amplifier {
 namespace {
@@ -83,14 +83,18 @@ CoilStep RlCoil::step(double commanded_voltage_v, double h_s) {
   return result;
 }
 
+CoilAmplifier::Ports CoilAmplifier::declare_ports(PortList& ports) {
+  return {ports.input<CoilVoltages>(topics::kBogieCoilCommand),
+          ports.output<CoilCurrents>(topics::kBogieCoilCurrent)};
+}
+
 CoilAmplifier::CoilAmplifier(const CoilAmplifierConfig& config)
     : coils_(make_coils(config, std::make_index_sequence<kPoles>{})),
-      command_in_(declare_input<CoilVoltages>(topics::kBogieCoilCommand)),
-      currents_out_(declare_output<CoilCurrents>(topics::kBogieCoilCurrent)) {}
+      port_(declare_ports(mutable_ports())) {}
 
 // Each coil: command_i(t_k) → RlCoil over [t_k, t_k + period) → mean current for the plant.
 void CoilAmplifier::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
-  const CoilVoltages& command = in.get(command_in_);
+  const CoilVoltages& command = in.get(port_.command_in);
   const double period_s = ctx.period_s();
   CoilCurrents currents;
   for (std::size_t coil = 0; coil < kPoles; ++coil) {
@@ -99,7 +103,7 @@ void CoilAmplifier::output(const StepContext& ctx, const InputFrame& in, OutputF
     currents.voltage_v[coil] = stepped.applied_voltage_v;
     currents.status[coil] = stepped.status;
   }
-  out.set(currents_out_, currents);
+  out.set(port_.currents_out, currents);
 }
 
 }  // namespace maglev::amplifier

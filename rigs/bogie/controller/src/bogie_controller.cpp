@@ -5,7 +5,7 @@
 #include <string>
 
 #include "maglev/bogie/signals.hpp"
-#include "maglev/core/topics.hpp"
+#include "maglev/bogie/topics.hpp"
 
 namespace maglev::controller {
 namespace {
@@ -169,14 +169,17 @@ CoilVoltages BogieControlLaw::update(const GapReadings& gaps, double period_s) {
   return command;
 }
 
+BogieController::Ports BogieController::declare_ports(PortList& ports) {
+  return {ports.input<GapReadings>(topics::kBogieGaps),
+          ports.output<CoilVoltages>(topics::kBogieCoilCommand)};
+}
+
 BogieController::BogieController(const BogieControllerParameters& params)
-    : law_(params),
-      gaps_in_(declare_input<GapReadings>(topics::kBogieGaps)),
-      command_out_(declare_output<CoilVoltages>(topics::kBogieCoilCommand)) {}
+    : law_(params), port_(declare_ports(mutable_ports())) {}
 
 // u_k = law(y_k) computed now, published d periods later: out_k = u_{k−d}, 0 V for k < d.
 void BogieController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
-  CoilVoltages command = law_.update(in.get(gaps_in_), ctx.period_s());
+  CoilVoltages command = law_.update(in.get(port_.gaps_in), ctx.period_s());
   const std::size_t delay = law_.parameters().compute_delay_samples;
   if (delay > 0) {
     delay_line_.push_back(command);
@@ -187,7 +190,7 @@ void BogieController::output(const StepContext& ctx, const InputFrame& in, Outpu
       command = CoilVoltages{};
     }
   }
-  out.set(command_out_, command);
+  out.set(port_.command_out, command);
 }
 
 }  // namespace maglev::controller

@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "maglev/bogie/signals.hpp"
+#include "maglev/bogie/topics.hpp"
 #include "maglev/core/rk4.hpp"
-#include "maglev/core/topics.hpp"
 
 namespace maglev::plant {
 namespace {
@@ -48,16 +48,20 @@ BogieState initial_state(const BogieModel& model, const BogieInitialOffset& offs
 
 }  // namespace
 
+BogiePlant::Ports BogiePlant::declare_ports(PortList& ports, bool coils_enabled) {
+  Ports declared{ports.output<BogieTruth>(topics::kBogieTruth)};
+  // The plant's output is y_k = g(x_k): the currents only act over the step that follows.
+  if (coils_enabled)
+    declared.currents_in = ports.input<CoilCurrents>(topics::kBogieCoilCurrent, Feedthrough::kNone);
+  return declared;
+}
+
 BogiePlant::BogiePlant(BogiePlantConfig config)
     : config_(validated(std::move(config))),
       model_(config_.params, config_.convention, config_.force_law, config_.paper_reference_gap_m),
       schedule_(bogie_disturbance_schedule(config_.disturbances)),
       state_(initial_state(model_, config_.initial)),
-      truth_out_(declare_output<BogieTruth>(topics::kBogieTruth)) {
-  // The plant's output is y_k = g(x_k): the currents only act over the step that follows.
-  if (config_.coils.enabled)
-    currents_in_ = declare_input<CoilCurrents>(topics::kBogieCoilCurrent, Feedthrough::kNone);
-}
+      port_(declare_ports(mutable_ports(), config_.coils.enabled)) {}
 
 void BogiePlant::output(const StepContext& ctx, const InputFrame& /*in*/, OutputFrame& out) {
   BogieTruth truth;
@@ -71,7 +75,7 @@ void BogiePlant::output(const StepContext& ctx, const InputFrame& /*in*/, Output
   truth.pole_force_n = model_.pole_forces(truth.pole_gap_m);
   truth.coil_force_n = applied_coil_force_n_;
   truth.disturbance = bogie_disturbance_at(schedule_, ctx.time_ns);
-  out.set(truth_out_, truth);
+  out.set(port_.truth_out, truth);
 }
 
 void BogiePlant::advance(const StepContext& ctx, const InputFrame& in) {
@@ -82,7 +86,7 @@ void BogiePlant::advance(const StepContext& ctx, const InputFrame& in) {
   // Coil force k_f · i per pole, the step's mean current held over the whole period.
   PoleArray coil_force_n{};
   if (config_.coils.enabled) {
-    const CoilCurrents& currents = in.get(currents_in_);
+    const CoilCurrents& currents = in.get(port_.currents_in);
     for (std::size_t i = 0; i < kPoles; ++i) {
       if (!std::isfinite(currents.current_a[i])) {
         std::ostringstream message;

@@ -3,8 +3,8 @@
 #include <utility>
 
 #include "maglev/bogie/signals.hpp"
+#include "maglev/bogie/topics.hpp"
 #include "maglev/core/rng.hpp"
-#include "maglev/core/topics.hpp"
 
 namespace maglev::sensors {
 namespace {
@@ -18,14 +18,18 @@ std::array<GapSensor, kPoles> make_sensors(const GapSensorArrayConfig& config,
 
 }  // namespace
 
+GapSensorArray::Ports GapSensorArray::declare_ports(PortList& ports) {
+  return {ports.input<BogieTruth>(topics::kBogieTruth),
+          ports.output<GapReadings>(topics::kBogieGaps)};
+}
+
 GapSensorArray::GapSensorArray(const GapSensorArrayConfig& config)
     : sensors_(make_sensors(config, std::make_index_sequence<kPoles>{})),
-      truth_in_(declare_input<BogieTruth>(topics::kBogieTruth)),
-      gaps_out_(declare_output<GapReadings>(topics::kBogieGaps)) {}
+      port_(declare_ports(mutable_ports())) {}
 
 // Reading of pole i at step k: sensor_i(Δz_i(t_k)), Δz_i from the plant's truth (Eq. 10).
 void GapSensorArray::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
-  const BogieTruth& truth = in.get(truth_in_);
+  const BogieTruth& truth = in.get(port_.truth_in);
   const double period_s = ctx.period_s();
   GapReadings readings;
   for (std::size_t pole = 0; pole < kPoles; ++pole) {
@@ -33,7 +37,7 @@ void GapSensorArray::output(const StepContext& ctx, const InputFrame& in, Output
     readings.gap_m[pole] = reading.gap_m;
     readings.status[pole] = reading.status;
   }
-  out.set(gaps_out_, readings);
+  out.set(port_.gaps_out, readings);
 }
 
 }  // namespace maglev::sensors

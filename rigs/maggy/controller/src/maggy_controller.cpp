@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 
 namespace maglev::maggy_controller {
 namespace {
@@ -180,14 +180,16 @@ PwmDuties MaggyControlLaw::command() {
   return published;
 }
 
-MaggyController::MaggyController(const MaggyControllerConfig& config)
-    : law_(config),
-      mode_(config.mode),
-      field_in_(declare_input<FieldReadings>(topics::kMaggyField)),
-      duty_out_(declare_output<PwmDuties>(topics::kMaggyPwm)) {
-  if (mode_ == EstimatorMode::kFullState)
-    truth_in_ = declare_input<MagnetTruth>(topics::kMaggyTruth);
+MaggyController::Ports MaggyController::declare_ports(PortList& ports, EstimatorMode mode) {
+  Ports declared{ports.input<FieldReadings>(topics::kMaggyField), std::nullopt,
+                 ports.output<PwmDuties>(topics::kMaggyPwm)};
+  if (mode == EstimatorMode::kFullState)
+    declared.truth_in = ports.input<MagnetTruth>(topics::kMaggyTruth);
+  return declared;
 }
+
+MaggyController::MaggyController(const MaggyControllerConfig& config)
+    : law_(config), mode_(config.mode), port_(declare_ports(mutable_ports(), config.mode)) {}
 
 void MaggyController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
   const double designed_s = law_.design().sample_period_s;
@@ -196,9 +198,9 @@ void MaggyController::output(const StepContext& ctx, const InputFrame& in, Outpu
                      " µs period, run at " + std::to_string(ctx.period_s() * 1e6) +
                      " µs: redesign with maglev-design --sample-rate-hz");
   const PwmDuties duties = mode_ == EstimatorMode::kFullState
-                               ? law_.update_full_state(in.get(*truth_in_))
-                               : law_.update(in.get(field_in_));
-  out.set(duty_out_, duties);
+                               ? law_.update_full_state(in.get(*port_.truth_in))
+                               : law_.update(in.get(port_.field_in));
+  out.set(port_.duty_out, duties);
 }
 
 }  // namespace maglev::maggy_controller

@@ -4,8 +4,8 @@
 #include <utility>
 
 #include "maglev/core/rng.hpp"
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 
 namespace maglev::field_sensors {
 namespace {
@@ -19,14 +19,18 @@ std::array<FieldSensor, kFieldSensors> make_sensors(const FieldSensorArrayConfig
 
 }  // namespace
 
+FieldSensorArray::Ports FieldSensorArray::declare_ports(PortList& ports) {
+  return {ports.input<MagnetTruth>(topics::kMaggyTruth),
+          ports.output<FieldReadings>(topics::kMaggyField)};
+}
+
 FieldSensorArray::FieldSensorArray(const FieldSensorArrayConfig& config)
     : sensors_(make_sensors(config, std::make_index_sequence<kFieldSensors>{})),
-      truth_in_(declare_input<MagnetTruth>(topics::kMaggyTruth)),
-      field_out_(declare_output<FieldReadings>(topics::kMaggyField)) {}
+      port_(declare_ports(mutable_ports())) {}
 
 // Reading of sensor s at step k: sensor_s(B(p_s, t_k)), B the plant's true field there.
 void FieldSensorArray::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
-  const MagnetTruth& truth = in.get(truth_in_);
+  const MagnetTruth& truth = in.get(port_.truth_in);
   if (truth.field_sensor_count > kFieldSensors)
     throw ModelError("field sensors: the plant reports " +
                      std::to_string(truth.field_sensor_count) + " sensors, at most " +
@@ -39,7 +43,7 @@ void FieldSensorArray::output(const StepContext& ctx, const InputFrame& in, Outp
     readings.field_t[s] = reading.field_t;
     readings.status[s] = reading.status;
   }
-  out.set(field_out_, readings);
+  out.set(port_.field_out, readings);
 }
 
 }  // namespace maglev::field_sensors

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 
 namespace maglev::hbridge {
 namespace {
@@ -56,14 +56,18 @@ HBridgeStep HBridgeChannel::step(std::int32_t duty, double h_s) {
   return result;
 }
 
+HBridgeAmplifier::Ports HBridgeAmplifier::declare_ports(PortList& ports) {
+  return {ports.input<PwmDuties>(topics::kMaggyPwm),
+          ports.output<SolenoidCurrents>(topics::kMaggyCurrent)};
+}
+
 HBridgeAmplifier::HBridgeAmplifier(const HBridgeAmplifierConfig& config)
     : channels_(make_channels(config, std::make_index_sequence<kSolenoids>{})),
-      duty_in_(declare_input<PwmDuties>(topics::kMaggyPwm)),
-      currents_out_(declare_output<SolenoidCurrents>(topics::kMaggyCurrent)) {}
+      port_(declare_ports(mutable_ports())) {}
 
 // Each channel: duty_j(t_k) → voltage → coil over [t_k, t_k + period) → mean current.
 void HBridgeAmplifier::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
-  const PwmDuties& duties = in.get(duty_in_);
+  const PwmDuties& duties = in.get(port_.duty_in);
   const double period_s = ctx.period_s();
   SolenoidCurrents currents;
   for (std::size_t j = 0; j < kSolenoids; ++j) {
@@ -73,7 +77,7 @@ void HBridgeAmplifier::output(const StepContext& ctx, const InputFrame& in, Outp
     currents.status[j] = stepped.status;
     currents.power_w += stepped.power_w;
   }
-  out.set(currents_out_, currents);
+  out.set(port_.currents_out, currents);
 }
 
 }  // namespace maglev::hbridge

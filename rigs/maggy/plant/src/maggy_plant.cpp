@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "maglev/core/topics.hpp"
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy/topics.hpp"
 
 namespace maglev::maggy {
 
@@ -36,19 +36,23 @@ VerticalEquilibrium choose_equilibrium(const MaggyModel& model, std::optional<do
 }
 }  // namespace
 
+MaggyPlant::Ports MaggyPlant::declare_ports(PortList& ports) {
+  return {ports.output<MagnetTruth>(topics::kMaggyTruth),
+          ports.input<maglev::SolenoidCurrents>(topics::kMaggyCurrent, Feedthrough::kNone)};
+}
+
 MaggyPlant::MaggyPlant(MaggyPlantConfig config)
     : config_(std::move(config)),
       model_(config_.params, config_.options),
       schedule_(disturbance_schedule(config_.disturbances)),
       equilibrium_(choose_equilibrium(model_, config_.equilibrium_z_m)),
-      state_(rest_state_on_axis(equilibrium_.z_m)) {
+      state_(rest_state_on_axis(equilibrium_.z_m)),
+      port_(declare_ports(mutable_ports())) {
   if (config_.substeps < 1) throw std::invalid_argument("maggy plant: substeps must be >= 1");
   if (config_.params.field_sensor_positions_m.size() > kFieldSensors)
     throw std::invalid_argument("maggy plant: at most " + std::to_string(kFieldSensors) +
                                 " field sensors");
   for (std::size_t i = 0; i < 12; ++i) state_.x(static_cast<int>(i)) += config_.initial_offset[i];
-  truth_out_ = declare_output<MagnetTruth>(topics::kMaggyTruth);
-  currents_in_ = declare_input<maglev::SolenoidCurrents>(topics::kMaggyCurrent, Feedthrough::kNone);
 }
 
 Wrench MaggyPlant::disturbance_at(std::int64_t t_ns) const {
@@ -76,11 +80,11 @@ void MaggyPlant::output(const StepContext&, const InputFrame&, OutputFrame& out)
                               model_.magnet_field_at(state_, sensors[s]);
     truth.field_t[s] = {b.x(), b.y(), b.z()};
   }
-  out.set(truth_out_, truth);
+  out.set(port_.truth_out, truth);
 }
 
 void MaggyPlant::advance(const StepContext& ctx, const InputFrame& in) {
-  const auto& currents = in.get(currents_in_).current_a;
+  const auto& currents = in.get(port_.currents_in).current_a;
   for (std::size_t i = 0; i < kSolenoids; ++i) {
     if (!std::isfinite(currents[i]))
       throw ModelError("maggy plant: solenoid " + std::to_string(i + 1) +

@@ -27,6 +27,9 @@ class ReplaySource final : public Component {
   // Throws std::invalid_argument naming what does not match (file, topic, period, step, run
   // id, a type that differs from this build's).
   explicit ReplaySource(const ReplayConfig& config);
+  // Its ports (one output per topic, of its recorded type): reads the recording's summary and
+  // checks it as the constructor does, without loading the samples.
+  static PortList ports(const ReplayConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
   std::int64_t last_step() const { return last_step_; }
 

@@ -22,6 +22,8 @@ field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(
     const scenario::FieldSensors& sensors, std::uint64_t scenario_seed,
     std::string_view participant_name);
 hbridge::HBridgeAmplifierConfig to_hbridge_config(const scenario::HBridgeAmplifier& amplifier);
+// The controller's estimator, which decides its ports (no design file read).
+maggy_controller::EstimatorMode estimator_mode(const scenario::MaggyController& controller);
 // Reads the design file (throws std::invalid_argument when it is missing or malformed).
 maggy_controller::MaggyControllerConfig to_maggy_controller_config(
     const scenario::MaggyController& controller);

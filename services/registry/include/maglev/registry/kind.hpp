@@ -1,8 +1,11 @@
 #pragma once
 // A ParticipantKind from typed functions of the kind's own configuration message:
 //   registry.add_kind(make_kind<BallPlant>("ball_plant", "maglev-plant",
+//       [](const BallPlant& config, const KindContext& context) { return list_ports(…); },
 //       [](const BallPlant& config, const KindContext& context) { return std::make_unique<…>(…); },
 //       check_ball_plant));
+// The ports function and the component's constructor share the component's declare_ports
+// (core/ports.hpp), so the two cannot disagree.
 
 #include <stdexcept>
 #include <string>
@@ -20,13 +23,24 @@ const Config& config_as(const google::protobuf::Message& message, const std::str
   return static_cast<const Config&>(message);
 }
 
-template <class Config, class Make>
-ParticipantKind make_kind(std::string name, std::string executable, Make make,
+// The ports function of a kind whose ports do not depend on its configuration.
+template <class Declare>
+auto fixed_ports(Declare declare) {
+  return [declare](const auto& /*config*/, const KindContext& /*context*/) {
+    return list_ports(declare);
+  };
+}
+
+template <class Config, class Ports, class Make>
+ParticipantKind make_kind(std::string name, std::string executable, Ports ports, Make make,
                           void (*check)(const Config&, const KindContext&,
                                         ConfigCheck&) = nullptr) {
   ParticipantKind kind;
   kind.name = name;
   kind.executable = std::move(executable);
+  kind.ports = [name, ports](const google::protobuf::Message& config, const KindContext& context) {
+    return PortList(ports(config_as<Config>(config, name), context));
+  };
   kind.make = [name, make](const google::protobuf::Message& config, const KindContext& context) {
     return std::unique_ptr<Component>(make(config_as<Config>(config, name), context));
   };

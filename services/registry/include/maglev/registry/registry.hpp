@@ -39,6 +39,10 @@ struct KindContext {
 struct ParticipantKind {
   std::string name;        // the oneof field's name: "ball_plant"
   std::string executable;  // the process that hosts it: "maglev-plant"
+  // The component's ports, from its configuration alone: no model is built (a plan lists every
+  // participant's ports; only the process hosting a participant builds its model).
+  std::function<PortList(const google::protobuf::Message& config, const KindContext& context)>
+      ports;
   // Builds the component; std::invalid_argument / std::domain_error / ModelError become a
   // scenario error at the participant's line.
   std::function<std::unique_ptr<Component>(const google::protobuf::Message& config,

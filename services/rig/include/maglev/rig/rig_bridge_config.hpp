@@ -52,6 +52,12 @@ inline constexpr const char* kRunsOnlyInBridge =
 
 class RigBridgePorts final : public Component {
  public:
+  struct Ports {
+    OutputPort<FieldReadings> field;
+    OutputPort<PwmDuties> applied;
+    InputPort<PwmDuties> command;
+  };
+  static Ports declare_ports(PortList& ports);
   explicit RigBridgePorts(const RigBridgeConfig& config);
   // Always throws ModelError(kRunsOnlyInBridge).
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;

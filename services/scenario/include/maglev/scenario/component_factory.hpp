@@ -3,6 +3,8 @@
 // The same factory serves every service process and the fused runner.
 
 #include <memory>
+#include <span>
+#include <string>
 #include <string_view>
 
 #include "maglev/core/component.hpp"
@@ -14,5 +16,11 @@ namespace maglev::scenario {
 // the model rejects its configuration.
 std::unique_ptr<maglev::Component> make_component(const LoadedScenario& loaded,
                                                   std::string_view participant_name);
+
+// Builds the model of each named participant (names not in the scenario are skipped) and
+// throws one ScenarioError listing every configuration a model rejects: what a launch checks
+// before it starts a process. Loading a scenario builds no model (its plan lists the kinds'
+// declared ports), so a host needs only the files of the participants it runs.
+void check_components(const LoadedScenario& loaded, std::span<const std::string> participants);
 
 }  // namespace maglev::scenario

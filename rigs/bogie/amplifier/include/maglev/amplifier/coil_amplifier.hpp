@@ -45,13 +45,17 @@ struct CoilAmplifierConfig {
 // Input: CoilVoltages (direct feedthrough); output: CoilCurrents for the same step.
 class CoilAmplifier final : public Component {
  public:
+  struct Ports {
+    InputPort<CoilVoltages> command_in;
+    OutputPort<CoilCurrents> currents_out;
+  };
+  static Ports declare_ports(PortList& ports);
   explicit CoilAmplifier(const CoilAmplifierConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
 
  private:
   std::array<RlCoil, kPoles> coils_;
-  InputPort<CoilVoltages> command_in_;
-  OutputPort<CoilCurrents> currents_out_;
+  Ports port_;
 };
 
 }  // namespace maglev::amplifier

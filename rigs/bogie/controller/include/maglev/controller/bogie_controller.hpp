@@ -67,14 +67,18 @@ class BogieControlLaw {
 
 class BogieController final : public Component {
  public:
+  struct Ports {
+    InputPort<GapReadings> gaps_in;
+    OutputPort<CoilVoltages> command_out;
+  };
+  static Ports declare_ports(PortList& ports);
   explicit BogieController(const BogieControllerParameters& params);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
 
  private:
   BogieControlLaw law_;
   std::deque<CoilVoltages> delay_line_;
-  InputPort<GapReadings> gaps_in_;
-  OutputPort<CoilVoltages> command_out_;
+  Ports port_;
 };
 
 }  // namespace maglev::controller

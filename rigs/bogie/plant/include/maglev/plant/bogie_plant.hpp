@@ -36,6 +36,11 @@ struct BogiePlantConfig {
 
 class BogiePlant final : public Component {
  public:
+  struct Ports {
+    OutputPort<BogieTruth> truth_out;
+    InputPort<CoilCurrents> currents_in{0};  // declared only when the coils are enabled
+  };
+  static Ports declare_ports(PortList& ports, bool coils_enabled);
   explicit BogiePlant(BogiePlantConfig config);
 
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
@@ -49,8 +54,7 @@ class BogiePlant final : public Component {
   BogieModel model_;
   BogieDisturbanceSchedule schedule_;
   BogieState state_;
-  OutputPort<BogieTruth> truth_out_;
-  InputPort<CoilCurrents> currents_in_{0};  // declared only when the coils are enabled
+  Ports port_;
   // Coil forces held over the last advance (output() cannot read the current input, so it
   // reports these); zero before the first advance.
   PoleArray applied_coil_force_n_{};

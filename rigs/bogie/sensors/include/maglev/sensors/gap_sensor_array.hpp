@@ -18,13 +18,17 @@ struct GapSensorArrayConfig {
 
 class GapSensorArray final : public Component {
  public:
+  struct Ports {
+    InputPort<BogieTruth> truth_in;
+    OutputPort<GapReadings> gaps_out;
+  };
+  static Ports declare_ports(PortList& ports);
   explicit GapSensorArray(const GapSensorArrayConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
 
  private:
   std::array<GapSensor, kPoles> sensors_;
-  InputPort<BogieTruth> truth_in_;
-  OutputPort<GapReadings> gaps_out_;
+  Ports port_;
 };
 
 }  // namespace maglev::sensors

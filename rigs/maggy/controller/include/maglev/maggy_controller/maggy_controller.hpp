@@ -96,6 +96,12 @@ class MaggyControlLaw {
 // MagnetTruth on maggy/truth (direct feedthrough). Output: PwmDuties on maggy/pwm_command.
 class MaggyController final : public Component {
  public:
+  struct Ports {
+    InputPort<FieldReadings> field_in;
+    std::optional<InputPort<MagnetTruth>> truth_in;  // full-state mode only
+    OutputPort<PwmDuties> duty_out;
+  };
+  static Ports declare_ports(PortList& ports, EstimatorMode mode);
   explicit MaggyController(const MaggyControllerConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
   const MaggyControlLaw& law() const { return law_; }
@@ -103,9 +109,7 @@ class MaggyController final : public Component {
  private:
   MaggyControlLaw law_;
   EstimatorMode mode_;
-  InputPort<FieldReadings> field_in_;
-  std::optional<InputPort<MagnetTruth>> truth_in_;
-  OutputPort<PwmDuties> duty_out_;
+  Ports port_;
 };
 
 }  // namespace maglev::maggy_controller

@@ -21,13 +21,17 @@ struct FieldSensorArrayConfig {
 // sensor_count follows the truth's field_sensor_count; only those sensors draw.
 class FieldSensorArray final : public Component {
  public:
+  struct Ports {
+    InputPort<MagnetTruth> truth_in;
+    OutputPort<FieldReadings> field_out;
+  };
+  static Ports declare_ports(PortList& ports);
   explicit FieldSensorArray(const FieldSensorArrayConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
 
  private:
   std::array<FieldSensor, kFieldSensors> sensors_;
-  InputPort<MagnetTruth> truth_in_;
-  OutputPort<FieldReadings> field_out_;
+  Ports port_;
 };
 
 }  // namespace maglev::field_sensors

@@ -58,14 +58,18 @@ struct HBridgeAmplifierConfig {
 // maggy/solenoid_current for the same step.
 class HBridgeAmplifier final : public Component {
  public:
+  struct Ports {
+    InputPort<PwmDuties> duty_in;
+    OutputPort<SolenoidCurrents> currents_out;
+  };
+  static Ports declare_ports(PortList& ports);
   explicit HBridgeAmplifier(const HBridgeAmplifierConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
   const HBridgeChannel& channel(std::size_t i) const { return channels_.at(i); }
 
  private:
   std::array<HBridgeChannel, kSolenoids> channels_;
-  InputPort<PwmDuties> duty_in_;
-  OutputPort<SolenoidCurrents> currents_out_;
+  Ports port_;
 };
 
 }  // namespace maglev::hbridge

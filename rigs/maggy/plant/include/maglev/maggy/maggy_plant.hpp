@@ -34,6 +34,11 @@ struct MaggyPlantConfig {
 
 class MaggyPlant final : public Component {
  public:
+  struct Ports {
+    OutputPort<MagnetTruth> truth_out;
+    InputPort<maglev::SolenoidCurrents> currents_in;
+  };
+  static Ports declare_ports(PortList& ports);
   explicit MaggyPlant(MaggyPlantConfig config);
 
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
@@ -53,8 +58,7 @@ class MaggyPlant final : public Component {
   VerticalEquilibrium equilibrium_;
   MagnetStateVector state_;
   SolenoidCurrents held_currents_{};
-  OutputPort<MagnetTruth> truth_out_;
-  InputPort<maglev::SolenoidCurrents> currents_in_;
+  Ports port_;
 };
 
 }  // namespace maglev::maggy
