@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "maglev/core/topics.hpp"
 #include "maglev/launcher/recording_setup.hpp"
 #include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/participant_main.hpp"
@@ -26,6 +27,7 @@
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
 #include "maglev/runtime/raw_cdr_type.hpp"
+#include "maglev/runtime/sample_batch_writer.hpp"
 #include "maglev/scenario/scenario.hpp"
 #include "maglev_commonPubSubTypes.h"
 
@@ -51,12 +53,9 @@ class RecorderTask final : public runtime::LockstepTask {
     if (settings.record->batched) {
       // Every producer hands over what it published, one message per half window.
       readers_.emplace_back(
-          scenario::kRecordBatchTopic,
-          dds_->create_reader(
-              dds_->topic(
-                  scenario::kRecordBatchTopic,
-                  TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
-              runtime::kDataReaderProfile, &batch_listener_, StatusMask::data_available()));
+          topics::kRecordBatch,
+          dds_->create_reader(runtime::sample_batch_topic(*dds_), runtime::kDataReaderProfile,
+                              &batch_listener_, StatusMask::data_available()));
       for (const auto& participant : plan.participants)
         if (!participant.outputs.empty()) producers_.insert(participant.name);
       expected_writers_.push_back("");  // the batches: counted by producer below

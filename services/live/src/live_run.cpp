@@ -17,6 +17,7 @@
 #include "maglev/runtime/embedded_idl.hpp"
 #include "maglev/runtime/raw_cdr_type.hpp"
 #include "maglev/runtime/run_monitor.hpp"
+#include "maglev/runtime/sample_batch_writer.hpp"
 #include "maglev/security/access_policy.hpp"
 #include "maglev_commonPubSubTypes.h"
 
@@ -186,10 +187,8 @@ class LiveRun::Impl {
     if (options_.feed == Feed::kTopics) {
       for (const auto& [producer, topics] : producer_topics_) read_topics_of(producer);
     } else {
-      dds_->create_reader(
-          dds_->topic(topics::kRecordBatch,
-                      TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
-          kObserverReaderProfile, &batch_listener_, StatusMask::data_available());
+      dds_->create_reader(runtime::sample_batch_topic(*dds_), kObserverReaderProfile,
+                          &batch_listener_, StatusMask::data_available());
     }
     spdlog::info("live: reading the run's samples ({})",
                  options_.feed == Feed::kTopics ? "one reader per topic" : "sample batches");

@@ -10,15 +10,17 @@ namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
 
+Topic* sample_batch_topic(DdsContext& dds) {
+  return dds.topic(topics::kRecordBatch,
+                   TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release()));
+}
+
 SampleBatchWriter::SampleBatchWriter(DdsContext& dds, const std::string& participant,
                                      std::uint32_t run_id, bool recorder_reads)
     : recorder_reads_(recorder_reads) {
   batch_.participant(participant);
   batch_.run_id(run_id);
-  writer_ = dds.create_writer(
-      dds.topic(topics::kRecordBatch,
-                TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release())),
-      kDataWriterProfile);
+  writer_ = dds.create_writer(sample_batch_topic(dds), kDataWriterProfile);
 }
 
 void SampleBatchWriter::add(const std::string& topic, std::uint64_t step, std::int64_t sim_time_ns,

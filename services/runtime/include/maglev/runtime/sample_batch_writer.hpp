@@ -13,11 +13,16 @@
 
 namespace eprosima::fastdds::dds {
 class DataWriter;
+class Topic;
 }  // namespace eprosima::fastdds::dds
 
 namespace maglev::runtime {
 
 class DdsContext;
+
+// The SampleBatch topic (topics::kRecordBatch) in `dds`: its writers here, its readers in the
+// recorder and the live server.
+eprosima::fastdds::dds::Topic* sample_batch_topic(DdsContext& dds);
 
 class SampleBatchWriter final : public RecordedSampleSink {
  public:

@@ -51,9 +51,6 @@ inline constexpr const char* kRecorderName = topics::kRecorderParticipant;
 // the data writers do not wait for it. Idempotent.
 ScenarioPlan with_recorder(ScenarioPlan plan, bool batched = true);
 
-// The topic on which participants hand their published samples to the recorder.
-inline constexpr const char* kRecordBatchTopic = topics::kRecordBatch;
-
 // Direct-feedthrough graph: an edge p -> c when c reads, with Feedthrough::kDirect, a topic p
 // publishes. Returns the participant indices of one cycle in edge order (the first repeated
 // only implicitly), or an empty vector when the graph is acyclic.
