@@ -1,5 +1,6 @@
 // What a ball run reports and shows: the gap's transient (settling, overshoot, peak deviation,
-// RMS), the coil's energy and currents, the sensor's saturation; summary lines and plots.
+// RMS), the coil's energy and currents, the sensor's saturation; summary lines and plots. The
+// observer keeps running sums and extremes only: its memory does not grow with the run.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include "maglev/ball/signals.hpp"
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/core/status_flags.hpp"
+#include "maglev/core/transient_analyzer.hpp"
 #include "maglev/registry/registry.hpp"
 #include "maglev/registry/summary_text.hpp"
 
@@ -22,8 +24,9 @@ class BallObserver final : public SignalObserver {
 
   void observe(std::int64_t time_ns, std::int64_t period_ns, const Signal& value) override {
     if (const auto* truth = value.get_if<BallTruth>()) {
-      time_s_.push_back(static_cast<double>(time_ns) * 1e-9);
-      gap_m_.push_back(truth->gap_m);
+      if (gap_.samples() == 0) min_gap_m_ = truth->gap_m;
+      gap_.add(static_cast<double>(time_ns) * 1e-9, truth->gap_m);
+      min_gap_m_ = std::min(min_gap_m_, truth->gap_m);
       peak_force_n_ = std::max(peak_force_n_, truth->magnetic_force_n);
     } else if (const auto* coil = value.get_if<CoilState>()) {
       ++coil_samples_;
@@ -41,11 +44,11 @@ class BallObserver final : public SignalObserver {
   }
 
   void report(nlohmann::json& out) const override {
-    if (!gap_m_.empty())
-      out["ball"] = {{"gap", to_json(analyze_transient(time_s_, gap_m_), "m")},
-                     {"min_gap_m", *std::min_element(gap_m_.begin(), gap_m_.end())},
+    if (gap_.samples() > 0)
+      out["ball"] = {{"gap", to_json(gap_.result(), "m")},
+                     {"min_gap_m", min_gap_m_},
                      {"peak_force_n", peak_force_n_},
-                     {"samples", gap_m_.size()}};
+                     {"samples", gap_.samples()}};
     if (coil_samples_ > 0)
       out["ball_coil"] = {
           {"samples", coil_samples_},
@@ -61,7 +64,8 @@ class BallObserver final : public SignalObserver {
   }
 
  private:
-  std::vector<double> time_s_, gap_m_;
+  TransientAnalyzer gap_;
+  double min_gap_m_ = 0.0;
   double peak_force_n_ = 0.0;
   std::uint64_t coil_samples_ = 0, saturated_ = 0, limited_ = 0;
   double coil_energy_j_ = 0.0, peak_current_a_ = 0.0, sum_sq_current_ = 0.0;

@@ -1,11 +1,14 @@
 // The bogie's run metrics: transient of the three DOF and the pole gaps, coil energy and
-// currents, sensor saturation and dropouts, peak command voltage.
+// currents, sensor saturation and dropouts, peak command voltage. Running sums and extremes
+// only: its memory does not grow with the run.
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "maglev/bogie/signals.hpp"
 #include "maglev/core/run_metrics.hpp"
+#include "maglev/core/running_deviation.hpp"
+#include "maglev/core/transient_analyzer.hpp"
 #include "maglev/registry/registry.hpp"
 
 namespace maglev::rigs::bogie_rig {
@@ -21,11 +24,12 @@ class BogieObserver final : public SignalObserver {
   void observe(std::int64_t time_ns, std::int64_t period_ns, const Signal& value) override {
     const double period_s = static_cast<double>(period_ns) * 1e-9;
     if (const auto* truth = value.get_if<BogieTruth>()) {
-      bogie_.t.push_back(static_cast<double>(time_ns) * 1e-9);
-      bogie_.z.push_back(truth->z_m);
-      bogie_.alpha.push_back(truth->alpha_rad);
-      bogie_.beta.push_back(truth->beta_rad);
-      for (std::size_t i = 0; i < kPoles; ++i) bogie_.gap[i].push_back(truth->pole_gap_m[i]);
+      const double t = static_cast<double>(time_ns) * 1e-9;
+      bogie_.z.add(t, truth->z_m);
+      bogie_.alpha.add(t, truth->alpha_rad);
+      bogie_.beta.add(t, truth->beta_rad);
+      for (std::size_t i = 0; i < kPoles; ++i) bogie_.gap[i].add(truth->pole_gap_m[i]);
+      ++bogie_.samples;
       return;
     }
     if (const auto* currents = value.get_if<CoilCurrents>()) {
@@ -58,34 +62,32 @@ class BogieObserver final : public SignalObserver {
   }
 
   void report(nlohmann::json& out) const override {
-    if (!bogie_.t.empty()) {
+    if (bogie_.samples > 0) {
       nlohmann::json bogie;
-      bogie["dof"]["z"] = to_json(analyze_transient(bogie_.t, bogie_.z), "m");
-      bogie["dof"]["alpha"] = to_json(analyze_transient(bogie_.t, bogie_.alpha), "rad");
-      bogie["dof"]["beta"] = to_json(analyze_transient(bogie_.t, bogie_.beta), "rad");
+      bogie["dof"]["z"] = to_json(bogie_.z.result(), "m");
+      bogie["dof"]["alpha"] = to_json(bogie_.alpha.result(), "rad");
+      bogie["dof"]["beta"] = to_json(bogie_.beta.result(), "rad");
       nlohmann::json reference = nlohmann::json::array();
       nlohmann::json rms = nlohmann::json::array();
       nlohmann::json minimum = nlohmann::json::array();
       nlohmann::json maximum = nlohmann::json::array();
       double sum_sq_all = 0.0;
       for (std::size_t i = 0; i < kPoles; ++i) {
-        const auto& gap = bogie_.gap[i];
-        double sum_sq = 0.0;
-        for (const double g : gap) sum_sq += (g - gap.front()) * (g - gap.front());
-        sum_sq_all += sum_sq;
-        reference.push_back(gap.front());
-        rms.push_back(std::sqrt(sum_sq / static_cast<double>(gap.size())));
-        minimum.push_back(*std::min_element(gap.begin(), gap.end()));
-        maximum.push_back(*std::max_element(gap.begin(), gap.end()));
+        const RunningDeviation& gap = bogie_.gap[i];
+        sum_sq_all += gap.sum_sq();
+        reference.push_back(gap.reference());
+        rms.push_back(std::sqrt(gap.sum_sq() / static_cast<double>(bogie_.samples)));
+        minimum.push_back(gap.min());
+        maximum.push_back(gap.max());
       }
       bogie["pole_gaps"] = {
           {"unit", "m"},
           {"reference", reference},
           {"rms_error", rms},
-          {"rms_error_all", std::sqrt(sum_sq_all / static_cast<double>(kPoles * bogie_.t.size()))},
+          {"rms_error_all", std::sqrt(sum_sq_all / static_cast<double>(kPoles * bogie_.samples))},
           {"min", minimum},
           {"max", maximum}};
-      bogie["samples"] = bogie_.t.size();
+      bogie["samples"] = bogie_.samples;
       out["bogie"] = bogie;
     }
     if (coils_.samples > 0) {
@@ -110,8 +112,9 @@ class BogieObserver final : public SignalObserver {
 
  private:
   struct Series {
-    std::vector<double> t, z, alpha, beta;
-    std::array<std::vector<double>, kPoles> gap;
+    std::uint64_t samples = 0;
+    TransientAnalyzer z, alpha, beta;
+    std::array<RunningDeviation, kPoles> gap;
   } bogie_;
   struct CoilStats {
     std::uint64_t samples = 0;

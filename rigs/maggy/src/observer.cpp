@@ -1,10 +1,12 @@
 // Maggy's run metrics: transient of the magnet's pose, lateral offset, peak force; solenoid
-// energy and currents; field-sensor saturation and dropouts; PWM duties.
+// energy and currents; field-sensor saturation and dropouts; PWM duties. Running sums and
+// extremes only: its memory does not grow with the run.
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "maglev/core/run_metrics.hpp"
+#include "maglev/core/transient_analyzer.hpp"
 #include "maglev/maggy/signals.hpp"
 #include "maglev/registry/registry.hpp"
 
@@ -21,8 +23,14 @@ class MaggyObserver final : public SignalObserver {
   void observe(std::int64_t time_ns, std::int64_t period_ns, const Signal& value) override {
     const double period_s = static_cast<double>(period_ns) * 1e-9;
     if (const auto* magnet = value.get_if<MagnetTruth>()) {
-      magnet_.t.push_back(static_cast<double>(time_ns) * 1e-9);
-      for (std::size_t i = 0; i < 6; ++i) magnet_.pose[i].push_back(magnet->state[i]);
+      const double t = static_cast<double>(time_ns) * 1e-9;
+      for (std::size_t i = 0; i < 6; ++i) magnet_.pose[i].add(t, magnet->state[i]);
+      // Lateral distance from the axis, the quantity a user watches for a drop.
+      const double r = std::hypot(magnet->state[0], magnet->state[1]);
+      magnet_.peak_lateral = std::max(magnet_.peak_lateral, r);
+      magnet_.lateral_sum_sq += r * r;
+      magnet_.final_lateral = r;
+      ++magnet_.samples;
       magnet_.peak_force_n =
           std::max(magnet_.peak_force_n,
                    std::hypot(magnet->force_n[0], magnet->force_n[1], magnet->force_n[2]));
@@ -60,27 +68,19 @@ class MaggyObserver final : public SignalObserver {
   }
 
   void report(nlohmann::json& out) const override {
-    if (!magnet_.t.empty()) {
+    if (magnet_.samples > 0) {
       static constexpr const char* kNames[] = {"x", "y", "z", "roll", "pitch", "yaw"};
       static constexpr const char* kUnits[] = {"m", "m", "m", "rad", "rad", "rad"};
       nlohmann::json magnet;
       for (std::size_t i = 0; i < 6; ++i)
-        magnet["dof"][kNames[i]] =
-            to_json(analyze_transient(magnet_.t, magnet_.pose[i]), kUnits[i]);
-      // Lateral distance from the axis, the quantity a user watches for a drop.
-      double peak_lateral = 0.0;
-      double sum_sq = 0.0;
-      for (std::size_t k = 0; k < magnet_.t.size(); ++k) {
-        const double r = std::hypot(magnet_.pose[0][k], magnet_.pose[1][k]);
-        peak_lateral = std::max(peak_lateral, r);
-        sum_sq += r * r;
-      }
-      magnet["lateral"] = {{"unit", "m"},
-                           {"peak", peak_lateral},
-                           {"rms", std::sqrt(sum_sq / static_cast<double>(magnet_.t.size()))},
-                           {"final", std::hypot(magnet_.pose[0].back(), magnet_.pose[1].back())}};
+        magnet["dof"][kNames[i]] = to_json(magnet_.pose[i].result(), kUnits[i]);
+      magnet["lateral"] = {
+          {"unit", "m"},
+          {"peak", magnet_.peak_lateral},
+          {"rms", std::sqrt(magnet_.lateral_sum_sq / static_cast<double>(magnet_.samples))},
+          {"final", magnet_.final_lateral}};
       magnet["peak_force_n"] = magnet_.peak_force_n;
-      magnet["samples"] = magnet_.t.size();
+      magnet["samples"] = magnet_.samples;
       out["magnet"] = magnet;
     }
     if (solenoids_.samples > 0) {
@@ -108,8 +108,11 @@ class MaggyObserver final : public SignalObserver {
 
  private:
   struct MagnetSeries {
-    std::vector<double> t;
-    std::array<std::vector<double>, 6> pose;  // x, y, z, ψ, θ, φ
+    std::uint64_t samples = 0;
+    std::array<TransientAnalyzer, 6> pose;  // x, y, z, ψ, θ, φ
+    double peak_lateral = 0.0;
+    double lateral_sum_sq = 0.0;
+    double final_lateral = 0.0;
     double peak_force_n = 0.0;
   } magnet_;
   struct SolenoidStats {
