@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "maglev/core/digest.hpp"
-#include "maglev/core/percentile.hpp"
+#include "maglev/core/quantile_histogram.hpp"
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/runtime/dds_context.hpp"
 #include "maglev/runtime/participant_host.hpp"
@@ -271,7 +271,7 @@ class Clock final {
           std::chrono::duration<double, std::micro>(SteadyClock::now() - deadline).count();
       const std::lock_guard lock(mutex_);
       if (stop_pacing_.load()) return;
-      pacing_lateness_us_.push_back(late_us);
+      pacing_lateness_us_.add(late_us);
       if (late_us > std::chrono::duration<double, std::micro>(h).count()) ++pacing_overruns_;
       granted_ = k;
       publish_grant_locked(k, false, false, "");
@@ -279,13 +279,11 @@ class Clock final {
   }
 
   nlohmann::json pacing_json_locked() const {
-    if (pacing_lateness_us_.empty()) return nlohmann::json::object();
-    std::vector<double> sorted = pacing_lateness_us_;
-    std::sort(sorted.begin(), sorted.end());
-    return {{"grants", sorted.size()},
-            {"jitter_p50_us", percentile_of_sorted(sorted, 0.5)},
-            {"jitter_p99_us", percentile_of_sorted(sorted, 0.99)},
-            {"jitter_max_us", sorted.back()},
+    if (pacing_lateness_us_.count() == 0) return nlohmann::json::object();
+    return {{"grants", pacing_lateness_us_.count()},
+            {"jitter_p50_us", pacing_lateness_us_.quantile(0.5)},
+            {"jitter_p99_us", pacing_lateness_us_.quantile(0.99)},
+            {"jitter_max_us", pacing_lateness_us_.max()},
             {"overruns", pacing_overruns_}};
   }
 
@@ -477,7 +475,7 @@ class Clock final {
   std::atomic<bool> stop_pacing_{false};
   SteadyClock::time_point pacing_start_;
   std::int64_t start_wall_ns_ = 0;
-  std::vector<double> pacing_lateness_us_;
+  QuantileHistogram pacing_lateness_us_;  // bounded: an hour at 5 kHz is 18 M grants
   std::uint64_t pacing_overruns_ = 0;
   std::set<std::string> strangers_;
   std::vector<std::unique_ptr<StatusListener>> status_listeners_;  // outlive dds_'s readers

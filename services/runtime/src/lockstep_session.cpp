@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "maglev/core/percentile.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
 #include "maglev_commonPubSubTypes.h"
@@ -140,7 +139,7 @@ void LockstepSession::after_change_locked() {
       const double late_us =
           static_cast<double>(now_ns - start_wall_ns_ - (completed + 1) * options_.base_step_ns) *
           1e-3;
-      lateness_us_.push_back(late_us);
+      lateness_us_.add(late_us);
       if (late_us > 0) ++late_steps_;
     }
     last_completed_ = completed;
@@ -179,14 +178,12 @@ void LockstepSession::report_locked(int state, const std::string& detail) {
     nlohmann::json summary = nlohmann::json::object();
     if (const std::string task_summary = task_.summary_json(); !task_summary.empty())
       summary = nlohmann::json::parse(task_summary);
-    if (options_.real_time && !lateness_us_.empty()) {
-      std::vector<double> sorted = lateness_us_;
-      std::sort(sorted.begin(), sorted.end());
-      summary["realtime"][options_.name] = {{"steps", sorted.size()},
+    if (options_.real_time && lateness_us_.count() > 0) {
+      summary["realtime"][options_.name] = {{"steps", lateness_us_.count()},
                                             {"late_steps", late_steps_},
-                                            {"lateness_p50_us", percentile_of_sorted(sorted, 0.5)},
-                                            {"lateness_p99_us", percentile_of_sorted(sorted, 0.99)},
-                                            {"lateness_max_us", sorted.back()}};
+                                            {"lateness_p50_us", lateness_us_.quantile(0.5)},
+                                            {"lateness_p99_us", lateness_us_.quantile(0.99)},
+                                            {"lateness_max_us", lateness_us_.max()}};
     }
     status.summary_json(summary.dump());
   } else if (state == control::RUNNING) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "maglev/core/quantile_histogram.hpp"
 #include "maglev/runtime/dds_context.hpp"
 #include "maglev_common.h"
 
@@ -117,7 +118,7 @@ class LockstepSession {
   std::chrono::steady_clock::time_point last_activity_;
   // Real time: how late each completed step was against the start of the next one.
   std::int64_t start_wall_ns_ = 0;
-  std::vector<double> lateness_us_;
+  QuantileHistogram lateness_us_;  // bounded: an hour at 5 kHz is 18 M steps
   std::uint64_t late_steps_ = 0;
   control::ParticipantStatus last_status_;
   bool status_sent_ = false;
