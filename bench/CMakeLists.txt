@@ -15,6 +15,7 @@ add_subdirectory(maggy)
 add_subdirectory(rig)
 add_subdirectory(security)
 add_subdirectory(faults)
+add_subdirectory(soak)
 # The live server's cost (steps/s without and with --live and two viewers); Python + Node.
 add_test(NAME bench_live_smoke COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/live/live_cost.py --smoke
   --domain 215)
