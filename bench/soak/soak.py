@@ -114,6 +114,8 @@ def file_size(path):
 class Sampler:
     def __init__(self, extra_roots):
         self.extra_roots = extra_roots
+        # Fast DDS reuses a domain's port files: one left by an earlier run is not this run's.
+        self.shm_before = set(os.path.join(SHM, f) for f in os.listdir(SHM))
         self.rows = []  # per process and sample
         self.shm_rows = []  # per sample
         self.seen = {}  # pid -> (start time, name)
@@ -144,8 +146,12 @@ class Sampler:
                     alive.append({"pid": pid, "process": name})
             except (OSError, ValueError):
                 pass
-        files = sorted(f for f in self.shm_seen if os.path.exists(f))
+        files = sorted(f for f in self.shm_seen if os.path.exists(f) and f not in self.shm_before)
         return alive, files
+
+    def reused(self):
+        """Files the run used that were there before it (left by an earlier run)."""
+        return sorted(self.shm_seen & self.shm_before)
 
 
 def scenario_copy(args, tmp):
@@ -335,6 +341,7 @@ def main():
         "shm_mb_held_max": round(max((r["shm_bytes"] for r in sampler.shm_rows), default=0)
                                  / 2**20, 1),
         "left_behind": {"processes": alive, "shm_files": files},
+        "shm_reused_from_before": sampler.reused(),
         "machine": {"cpus": os.cpu_count(), "load_at_end": os.getloadavg()[0]},
     }
     if emulator_report:
