@@ -1,15 +1,18 @@
 #!/usr/bin/env python3
 """The fault matrix (issue 12): SIGKILL and SIGSTOP of each process kind of a recorded
-bogie_damped run under maglev-run, at 40 % of the run.
+bogie_damped run, at 40 % of the run, under maglev-run or by hand (--by-hand: each command of
+`maglev-run --print-commands` started as a process of its own, nobody supervising).
 
 For each (process, signal) it measures: the detection latency (signal -> the first line of the
 run's output naming the failure), the time until every process of the launch has exited,
 maglev-run's exit code, whether the culprit is named, the recording's state (readable? its
 last step, and the steps lost between the last step reached before the signal and the last
-step recorded), and the /dev/shm files before and after.
+step recorded), and the /dev/shm files before and after. By hand, "exit code" is the clock's
+(every process's code is in the JSON rows), a stopped process stays stopped (nobody is there
+to end it: "all exited" is then the others) and is killed by this script afterwards.
 
   bench/faults/fault_matrix.py [--kinds plant,controller,...] [--signals KILL,STOP]
-                               [--duration-s S] [--domain N] [--smoke] [--json FILE]
+                               [--duration-s S] [--domain N] [--smoke] [--by-hand] [--json FILE]
 
 Binaries from MAGLEV_BIN_DIR (default build/bin). Prints a markdown table (docs/reliability.md).
 """
@@ -29,7 +32,104 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 BIN = os.environ.get("MAGLEV_BIN_DIR", os.path.join(ROOT, "build", "bin"))
 KINDS = ["plant", "sensors", "controller", "amplifier", "recorder", "clock"]
 FAILURE = re.compile(r"run aborted|run failed|stopped responding|lost the clock|failed \(exit|"
-                     r"killed by signal|signalled")
+                     r"killed by signal|stopped by signal|signalled")
+PROGRESS = re.compile(r"step (\d+)/(\d+)[ \[]")
+
+
+class Output:
+    """The lines of one output stream (a pty or a pipe), time-stamped, read on a thread;
+    the latest progress line's step and total."""
+
+    def __init__(self, fd, label=""):
+        self.fd, self.label = fd, label
+        self.lines = []  # (monotonic time, text)
+        self.step, self.total = 0, 1
+        self.thread = threading.Thread(target=self._read, daemon=True)
+        self.thread.start()
+
+    def _read(self):
+        buffer = b""
+        while True:
+            try:
+                chunk = os.read(self.fd, 4096)
+            except OSError:  # EIO: every writer of the terminal has gone
+                break
+            if not chunk:
+                break
+            buffer += chunk
+            parts = re.split(rb"[\r\n]", buffer)
+            buffer = parts.pop()
+            for part in parts:
+                text = self.label + part.decode(errors="replace")
+                self.lines.append((time.monotonic(), text))
+                m = PROGRESS.search(text)
+                if m:
+                    self.step, self.total = int(m.group(1)), int(m.group(2))
+
+    def close(self):
+        self.thread.join(timeout=5)
+        os.close(self.fd)
+
+
+class SupervisedLaunch:
+    """maglev-run, on a pseudo-terminal: it redraws its progress line at every update there
+    (every 5 s only into a pipe), which is how this finds 40 % of the run."""
+
+    def __init__(self, argv):
+        master, slave = pty.openpty()
+        self.run = subprocess.Popen(argv + ["--progress-interval", "0.05"], stdout=slave,
+                                    stderr=slave, stdin=subprocess.DEVNULL)
+        os.close(slave)
+        self.outputs = [Output(master)]
+
+    def progress(self):
+        return self.outputs[0].step, self.outputs[0].total
+
+    def finished(self):
+        return self.run.poll() is not None
+
+    def exit_codes(self):
+        return {"maglev-run": self.run.wait()}
+
+    def exit_code(self):
+        return self.run.wait()
+
+
+class HandLaunch:
+    """Each command of `maglev-run --print-commands`, a process of its own (its own process
+    group, as if started in another terminal), its output on a pipe."""
+
+    def __init__(self, argv):
+        listing = subprocess.run(argv + ["--print-commands"], capture_output=True, text=True,
+                                 check=True)
+        self.procs, self.outputs = {}, []
+        for line in listing.stdout.splitlines():
+            words = line.split()
+            if not words:
+                continue
+            name = (words[words.index("--participant") + 1] if "--participant" in words
+                    else "clock")
+            if name == "clock":
+                words += ["--progress-interval", "0.05"]
+            read, write = os.pipe()
+            self.procs[name] = subprocess.Popen(words, stdout=write, stderr=write,
+                                                stdin=subprocess.DEVNULL,
+                                                start_new_session=True)
+            os.close(write)
+            self.outputs.append(Output(read, f"[{name}] "))
+
+    def progress(self):
+        clock = self.outputs[-1]
+        return clock.step, clock.total
+
+    def finished(self):
+        return all(p.poll() is not None for p in self.procs.values())
+
+    def exit_codes(self):
+        return {name: p.wait() for name, p in self.procs.items()}
+
+    def exit_code(self):
+        return self.procs["clock"].wait()
 
 
 def processes_of(scenario):
@@ -69,46 +169,19 @@ def one_case(tmp, args, kind, sig):
         os.remove(recording)
     shm_before = shm_files()
     argv = [os.path.join(BIN, "maglev-run"), scenario, "--domain", str(args.domain), "--record",
-            recording, "--progress-interval", "0.05"]
+            recording]
     start = time.monotonic()
-    # On a pseudo-terminal: maglev-run redraws its progress line at every update there (every
-    # 5 s only into a pipe), which is how this finds 40 % of the run.
-    master, slave = pty.openpty()
-    run = subprocess.Popen(argv, stdout=slave, stderr=slave, stdin=subprocess.DEVNULL)
-    os.close(slave)
-    lines = []  # (monotonic time, text)
-    step = [0]
-    total = [1]
-
-    def read():
-        buffer = b""
-        while True:
-            try:
-                chunk = os.read(master, 4096)
-            except OSError:  # EIO: every writer of the terminal has gone
-                break
-            if not chunk:
-                break
-            buffer += chunk
-            parts = re.split(rb"[\r\n]", buffer)
-            buffer = parts.pop()
-            for part in parts:
-                text = part.decode(errors="replace")
-                lines.append((time.monotonic(), text))
-                m = re.search(r"step (\d+)/(\d+) \[", text)
-                if m:
-                    step[0], total[0] = int(m.group(1)), int(m.group(2))
-
-    reader = threading.Thread(target=read, daemon=True)
-    reader.start()
+    launch = HandLaunch(argv) if args.by_hand else SupervisedLaunch(argv)
     signalled_at = None
     step_at_signal = None
     signum = signal.SIGKILL if sig == "KILL" else signal.SIGSTOP
-    while run.poll() is None and signalled_at is None:
-        if step[0] >= 0.4 * total[0] and total[0] > 1:
+    stopped = []
+    while not launch.finished() and signalled_at is None:
+        step, total = launch.progress()
+        if step >= 0.4 * total and total > 1:
             pids = target_pids(scenario, kind)
             if pids:
-                step_at_signal = step[0]
+                step_at_signal = step
                 for pid in pids:
                     os.kill(pid, signum)
                 signalled_at = time.monotonic()
@@ -117,20 +190,32 @@ def one_case(tmp, args, kind, sig):
         if time.monotonic() - start > 120:
             break
         time.sleep(0.002)
-    # Until every process of the launch is gone (a stopped one is killed after 20 s).
+    # Until every process of the launch is gone (a stopped one is killed after 20 s). By hand
+    # nobody ends a stopped process: the others' exit is what counts, then it is killed here.
     all_exited_at = None
+    left_stopped = False
     while True:
         alive = processes_of(scenario)
-        if not alive and run.poll() is not None:
-            all_exited_at = time.monotonic()
+        if args.by_hand and stopped:
+            if set(alive) <= set(stopped):
+                all_exited_at = time.monotonic()
+                left_stopped = bool(alive)
+                for pid in alive:
+                    os.kill(pid, signal.SIGKILL)
+                stopped = []
+                continue
+        elif not alive and launch.finished():
+            all_exited_at = all_exited_at or time.monotonic()
             break
         if signalled_at and time.monotonic() - signalled_at > 20:
             for pid in alive:
                 os.kill(pid, signal.SIGKILL)
         time.sleep(0.002)
-    code = run.wait()
-    reader.join(timeout=5)
-    os.close(master)
+    code = launch.exit_code()
+    codes = launch.exit_codes()
+    for output in launch.outputs:
+        output.close()
+    lines = sorted(line for output in launch.outputs for line in output.lines)
     detected = next((t for t, text in lines if signalled_at and t >= signalled_at and
                      FAILURE.search(text)), None)
     after = [text for t, text in lines if signalled_at and t >= signalled_at]
@@ -155,7 +240,8 @@ def one_case(tmp, args, kind, sig):
         rec.update(last_step=d.get("last_step"), end=(d.get("end") or {}).get("reason"))
     time.sleep(0.3)  # maglev-run's shared-memory sweep has run; let the kernel settle
     row = {
-        "kind": kind, "signal": sig, "exit_code": code,
+        "kind": kind, "signal": sig, "by_hand": args.by_hand, "exit_code": code,
+        "exit_codes": codes, "left_stopped": left_stopped,
         "step_at_signal": step_at_signal,
         "detection_ms": None if detected is None else round((detected - signalled_at) * 1e3),
         "all_exited_ms": None if signalled_at is None else round((all_exited_at - signalled_at) * 1e3),
@@ -175,6 +261,8 @@ def main():
     parser.add_argument("--duration-s", type=float, default=3.0)
     parser.add_argument("--domain", type=int, default=218)
     parser.add_argument("--smoke", action="store_true")
+    parser.add_argument("--by-hand", action="store_true",
+                        help="start the processes from --print-commands, without maglev-run")
     parser.add_argument("--json")
     parser.add_argument("--verbose", action="store_true", help="print the run's output after the signal")
     args = parser.parse_args()
@@ -188,6 +276,7 @@ def main():
         for kind in args.kinds.split(","):
             for sig in args.signals.split(","):
                 row = one_case(tmp, args, kind, sig)
+                time.sleep(0.5)  # the previous case's ports and participants are gone
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr, flush=True)
     print("| process | signal | detected after | all exited after | exit code | culprit named |"
@@ -201,12 +290,19 @@ def main():
             recording = f"unclosed; `maglev-rec recover` keeps steps to {rec.get('last_step')}"
         else:
             recording = "NOT readable, not recoverable"
+        codes = r["exit_code"]
+        if r["by_hand"]:  # each process's code: "1 clock; 2 plant, ...; -9 sensors"
+            by_code = {}
+            for name, c in r["exit_codes"].items():
+                by_code.setdefault(c, []).append(name)
+            codes = "; ".join(f"{c} {', '.join(names)}" for c, names in sorted(by_code.items()))
         print(f"| {r['kind']} | SIG{r['signal']} | {r['detection_ms']} ms | {r['all_exited_ms']} ms |"
-              f" {r['exit_code']} | {'yes' if r['named'] else 'NO'} | {recording} |"
+              f" {codes} | {'yes' if r['named'] else 'NO'} | {recording} |"
               f" {r['steps_lost']} | {r['shm_before']} → {r['shm_after']} |")
     if args.json:
         json.dump(rows, open(args.json, "w"), indent=2)
     bad = [r for r in rows if r["step_at_signal"] is None or r["exit_code"] == 0 or
+           any(c == 0 for n, c in r["exit_codes"].items() if n != r["kind"]) or
            not (r["recording"]["readable"] or r["recording"].get("recovered"))]
     if bad:
         sys.exit(f"fault_matrix: {len(bad)} case(s) where the signal missed, the run exited 0 or "

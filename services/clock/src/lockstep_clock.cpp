@@ -17,6 +17,7 @@
 #include "maglev/core/percentile.hpp"
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/runtime/dds_context.hpp"
+#include "maglev/runtime/launcher_notices.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
 #include "maglev_commonPubSubTypes.h"
@@ -41,7 +42,8 @@ struct ParticipantRecord {
   std::string summary_json;
   std::string live_json;
   SteadyClock::time_point last_heard;
-  std::string lost_how;  // why it counts as lost
+  std::string lost_how;           // why it counts as lost
+  bool seen_by_launcher = false;  // maglev-run saw it die or stop (lost_how says how)
 };
 
 double seconds_since(SteadyClock::time_point t) {
@@ -108,13 +110,13 @@ class Clock final {
                           runtime::kControlReaderProfile, status_listeners_.back().get(),
                           StatusMask::data_available() << StatusMask::liveliness_changed());
     }
+    launcher_notices_ = std::make_unique<runtime::LauncherNotices>(
+        [this](const runtime::LostProcess& lost) { on_launcher_notice(lost); });
   }
   ~Clock() {
-    if (aborted_) grant_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    launcher_notices_.reset();
     dds_.reset();
   }
-
-  int run(nlohmann::json& result);
 
   void on_status(DataReader* reader, const std::string& topic_owner) {
     control::ParticipantStatus status;
@@ -146,6 +148,19 @@ class Clock final {
     changed_.notify_all();
   }
 
+  // maglev-run saw a participant die or stop: it is lost now, not after its silence.
+  void on_launcher_notice(const runtime::LostProcess& lost) {
+    const std::lock_guard lock(mutex_);
+    const auto found = table_.find(lost.name);
+    if (found == table_.end()) return;
+    ParticipantRecord& record = found->second;
+    if (record.state == control::DONE || record.lost) return;
+    record.lost = true;
+    record.seen_by_launcher = true;
+    record.lost_how = lost.why;
+    changed_.notify_all();
+  }
+
   // (Fast DDS 2.9 reports a lost writer only when its participant's lease ends, 5 s: the
   // heartbeat check in check_silence_locked() is what normally sees a silent participant.)
   void on_liveliness_changed(const std::string& topic_owner,
@@ -168,6 +183,12 @@ class Clock final {
   void heartbeat_locked() {
     const auto now = SteadyClock::now();
     const auto timeout = std::chrono::duration<double>(options_.liveliness_timeout_s);
+    // The clock itself did not run for a while (stopped, starved of CPU): the others' silence
+    // meanwhile may be its own, so each gets a full timeout again before the verdict.
+    if (last_heartbeat_check_ != SteadyClock::time_point{} &&
+        now - last_heartbeat_check_ > timeout / 2)
+      for (auto& [name, record] : table_) record.last_heard = std::max(record.last_heard, now);
+    last_heartbeat_check_ = now;
     for (auto& [name, record] : table_)
       if (record.seen && !record.lost && record.state != control::DONE &&
           now - record.last_heard > timeout) {
@@ -205,6 +226,7 @@ class Clock final {
   }
 
   void extend_grant_locked() {
+    if (aborted_) return;  // the abort stays the latest grant (the heartbeats repeat it)
     const std::int64_t through =
         std::min(min_completed_locked() + static_cast<std::int64_t>(options_.window_steps),
                  options_.final_step);
@@ -214,7 +236,7 @@ class Clock final {
     }
   }
 
-  // Everyone should hear why before the clock goes (the destructor waits for that).
+  // Everyone should hear why before the clock goes (wait_for_abort_heard_locked).
   void abort_locked(const std::string& reason, nlohmann::json& result) {
     spdlog::error("run aborted: {}", reason);
     publish_grant_locked(granted_, false, true, reason);
@@ -321,6 +343,11 @@ class Clock final {
       if (record.state == control::FAILED) {
         reason = "participant '" + name + "' failed" + (started ? "" : " before the start") + ": " +
                  record.detail;
+      } else if (record.lost && record.seen_by_launcher) {
+        reason = "participant '" + name + "' " + record.lost_how + " " +
+                 (started ? "at step " + std::to_string(record.completed + 1)
+                          : std::string("before the start")) +
+                 " (seen by maglev-run)";
       } else if (record.lost) {
         reason = "participant '" + name + "' stopped responding " +
                  (started ? "at step " + std::to_string(record.completed + 1)
@@ -472,6 +499,45 @@ class Clock final {
                  result["digest"].get<std::string>());
   }
 
+  // After an abort: until every participant that may still be running said it heard it (its
+  // ABORTED status) or is out of the run (failed, done, lost, never heard of). Not the grant's
+  // acknowledgements: a killed reader never sends them and stays matched for its 5 s lease.
+  // The heartbeats meanwhile repeat the abort and mark the silent as lost, so this ends
+  // within the liveliness timeout even when one died unseen.
+  void wait_for_abort_heard_locked(std::unique_lock<std::mutex>& lock) {
+    const auto deadline = SteadyClock::now() +
+                          std::chrono::duration_cast<SteadyClock::duration>(
+                              std::chrono::duration<double>(options_.liveliness_timeout_s)) +
+                          std::chrono::milliseconds(100);
+    for (;;) {
+      heartbeat_locked();
+      std::string unheard;
+      for (const auto& [name, record] : table_)
+        if (record.seen && !record.lost && record.state != control::FAILED &&
+            record.state != control::DONE && record.state != control::ABORTED)
+          unheard += (unheard.empty() ? "" : ", ") + name;
+      if (unheard.empty()) return;
+      if (SteadyClock::now() > deadline) {
+        spdlog::warn("clock: no word that {} heard the abort; leaving", unheard);
+        return;
+      }
+      changed_.wait_for(lock, std::chrono::milliseconds(5));
+    }
+  }
+
+ public:
+  // The phases, then (after an abort) the wait for the others to hear it.
+  int run_and_tell(nlohmann::json& result) {
+    std::unique_lock lock(mutex_);
+    const int code = run_locked(lock, result);
+    if (!lock.owns_lock()) lock.lock();
+    if (aborted_) wait_for_abort_heard_locked(lock);
+    return code;
+  }
+
+ private:
+  int run_locked(std::unique_lock<std::mutex>& lock, nlohmann::json& result);
+
   ClockOptions options_;
   std::map<std::string, ParticipantRecord> table_;
   std::atomic<bool> stop_pacing_{false};
@@ -487,11 +553,13 @@ class Clock final {
   std::int64_t granted_ = -1;
   bool aborted_ = false;
   SteadyClock::time_point last_grant_sent_{};
+  SteadyClock::time_point last_heartbeat_check_{};
   bool last_grant_complete_ = false;
   bool last_grant_abort_ = false;
   std::string last_grant_reason_;
   std::unique_ptr<runtime::DdsContext> dds_;
   DataWriter* grant_writer_ = nullptr;
+  std::unique_ptr<runtime::LauncherNotices> launcher_notices_;  // its thread calls in: reset first
 };
 
 void StatusListener::on_data_available(DataReader* reader) {
@@ -502,10 +570,9 @@ void StatusListener::on_liveliness_changed(DataReader*, const LivelinessChangedS
   clock_.on_liveliness_changed(participant_, status);
 }
 
-int Clock::run(nlohmann::json& result) {
+int Clock::run_locked(std::unique_lock<std::mutex>& lock, nlohmann::json& result) {
   result = run_header();
   const auto started = SteadyClock::now();
-  std::unique_lock lock(mutex_);
   if (const auto failed = wait_for_participants_locked(lock, started, result)) return *failed;
   spdlog::info("all {} participants connected after {:.2f} s; running {} steps", table_.size(),
                seconds_since(started), options_.final_step + 1);
@@ -525,7 +592,7 @@ int Clock::run(nlohmann::json& result) {
 
 int run_clock(const ClockOptions& options, nlohmann::json& result) {
   Clock clock(options);
-  return clock.run(result);
+  return clock.run_and_tell(result);
 }
 
 }  // namespace maglev::clock

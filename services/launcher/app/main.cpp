@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -382,6 +383,8 @@ int run(int argc, char** argv) {
   const double progress_interval = args.progress_interval.value_or(1.0);
   runtime::setup_logging(args.run.log_level.value_or(""));
   runtime::install_stop_signals();
+  // A child gone before reading maglev-run's notices must not kill the launcher (EPIPE).
+  std::signal(SIGPIPE, SIG_IGN);
   const auto loaded = scenario::load_scenario(args.scenario);
   const auto settings = participant::run_settings(args.run, loaded);
   if (args.live) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -26,6 +27,9 @@ namespace {
 using runtime::ExitCode;
 using SteadyClock = std::chrono::steady_clock;
 constexpr auto kStopGrace = std::chrono::seconds(5);
+// How long the processes told that the clock is lost, or a stopped one resumed, have to stop
+// on their own before SIGTERM.
+constexpr auto kTellGrace = std::chrono::milliseconds(500);
 
 std::optional<nlohmann::json> read_json(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -47,14 +51,15 @@ class Supervisor {
       : options_(options), progress_(progress), janitor_("/dev/shm", options.domain) {}
 
   Outcome run() {
-    for (const auto& command : options_.services) start(command, services_);
-    for (const auto& command : options_.processes) start(command, processes_);
+    for (const auto& command : options_.services) start(command, services_, false);
+    for (const auto& command : options_.processes) start(command, processes_, true);
     while (!streams_.empty() || any_running(processes_) || any_running(services_)) {
       pump_output();
       reap();
       if (!any_running(processes_)) stop_services();
       if (runtime::stop_requested() && !interrupted_) interrupt();
       enforce_deadline();
+      terminate_if_due();
       if (options_.on_tick) options_.on_tick(progress_);
     }
     progress_.finish();
@@ -74,8 +79,8 @@ class Supervisor {
                        [](const auto& c) { return c->running(); });
   }
 
-  void start(const Command& command, Children& into) {
-    into.push_back(std::make_unique<ChildProcess>(command.name, command.argv));
+  void start(const Command& command, Children& into, bool notices) {
+    into.push_back(std::make_unique<ChildProcess>(command.name, command.argv, notices));
     auto* child = into.back().get();
     streams_[child->stdout_fd()] = {child, std::make_unique<LineBuffer>()};
     streams_[child->stderr_fd()] = {child, std::make_unique<LineBuffer>()};
@@ -116,7 +121,13 @@ class Supervisor {
 
   void reap() {
     int status = 0;
-    for (pid_t pid; (pid = waitpid(-1, &status, WNOHANG)) > 0;) {
+    for (pid_t pid; (pid = waitpid(-1, &status, WNOHANG | WUNTRACED)) > 0;) {
+      if (WIFSTOPPED(status)) {
+        for (auto& child : processes_)
+          if (child->pid() == pid && child->stop_signal() == 0)
+            on_stopped(*child, WSTOPSIG(status));
+        continue;
+      }
       for (auto& service : services_)
         if (service->pid() == pid) {
           service->set_exited(status);
@@ -134,31 +145,84 @@ class Supervisor {
     }
   }
 
+  ChildProcess* running_clock() const {
+    for (const auto& child : processes_)
+      if (child->name() == kClockName && child->running()) return child.get();
+    return nullptr;
+  }
+
   // A participant that reported its failure lets the clock abort the others; one that died
-  // silently (a signal, an odd exit) is named here, and the rest are stopped now. So is
-  // everyone when the clock itself dies by a signal, without ending the run: the recorder
-  // then still closes its file, and nobody is left to be killed.
+  // silently (a signal, an odd exit) is named here and to the clock, which aborts the run
+  // naming it (its abort is what the recorder's end record says). When the clock itself dies
+  // by a signal, the others are told that the clock is lost: the recorder still closes its
+  // file saying so, and nobody is left to be killed. Without the clock on this host, the
+  // rest are stopped with SIGTERM.
   void on_abnormal_exit(const ChildProcess& child) {
     const bool reported = child.name() == kClockName
                               ? child.term_signal() == 0
                               : child.exit_code() == ExitCode::kExitFailed ||
                                     child.exit_code() == ExitCode::kExitAborted;
-    if (!reported) {
-      stopping_ = true;
-      for (auto& other : processes_)
-        if (other->running()) {
-          other->send_signal(SIGTERM);
-          stopped_by_launcher_.insert(other.get());
-        }
-    }
+    if (!reported) on_lost(child, child.describe_exit());
     if (!stop_deadline_) stop_deadline_ = SteadyClock::now() + kStopGrace;
+  }
+
+  // A child stopped by a signal (SIGSTOP: frozen) is lost like a dead one, at once instead
+  // of after its heartbeats' silence. Then it is resumed (SIGCONT), so that it hears the abort
+  // and exits on its own, closing its files and DDS resources; SIGTERM a moment later if it
+  // is still there, SIGKILL after the grace period.
+  void on_stopped(ChildProcess& child, int stop_signal) {
+    child.set_stopped(stop_signal);
+    if (stopping_ || interrupted_) return;
+    const std::string why =
+        "stopped by signal " + std::to_string(stop_signal) + " (" + strsignal(stop_signal) + ")";
+    stopped_how_[&child] = why;
+    on_lost(child, why);
+    child.send_signal(SIGCONT);
+    stopped_by_launcher_.insert(&child);
+    if (!terminate_at_) terminate_at_ = SteadyClock::now() + kTellGrace;
+    if (!stop_deadline_) stop_deadline_ = SteadyClock::now() + kStopGrace;
+  }
+
+  void on_lost(const ChildProcess& child, const std::string& why) {
+    if (first_lost_ == nullptr) first_lost_ = &child;
+    ChildProcess* clock = running_clock();
+    if (options_.clock_here && clock != nullptr && child.name() != kClockName) {
+      progress_.print_line("maglev-run: " + child.name() + " " + why + "; the clock stops the run");
+      clock->tell_lost(child.name(), why);
+      return;
+    }
+    stopping_ = true;
+    if (child.name() == kClockName) {
+      progress_.print_line("maglev-run: the clock " + why + "; stopping every process");
+      for (auto& other : processes_) other->tell_lost(kClockName, why);
+      // The told ones fail on their own at once ("lost the clock: ..."): SIGTERM only for
+      // those that are still there a moment later.
+      terminate_at_ = SteadyClock::now() + kTellGrace;
+      return;
+    }
+    for (auto& other : processes_)
+      if (other->running() && other.get() != &child) {
+        other->send_signal(SIGTERM);
+        stopped_by_launcher_.insert(other.get());
+      }
+  }
+
+  void terminate_if_due() {
+    if (!terminate_at_ || SteadyClock::now() < *terminate_at_) return;
+    terminate_at_.reset();
+    for (auto& other : processes_)
+      if (other->running()) {
+        other->send_signal(SIGTERM);
+        stopped_by_launcher_.insert(other.get());
+      }
   }
 
   // The clock ended the run because a participant stopped responding (frozen, stopped, cut
   // off): that one will not react to a signal it can handle either, so it is killed now
   // rather than after the grace period.
   void kill_the_unresponsive() {
-    if (!options_.clock_here) return;
+    // Once maglev-run itself saw who was lost, the others are stopping because it said so.
+    if (!options_.clock_here || first_lost_ != nullptr) return;
     const auto result = read_json(options_.result_file);
     if (!result || result->value("message", "").find("stopped responding") == std::string::npos)
       return;
@@ -212,9 +276,11 @@ class Supervisor {
     }
   }
 
-  // The culprit: the first participant that failed on its own (not aborted by the clock, not
-  // stopped by us), else the clock, else whoever exited abnormally first.
+  // The culprit: the first child seen dying or stopped without saying why, else the first
+  // participant that failed on its own (not aborted by the clock, not stopped by us), else
+  // the clock, else whoever exited abnormally first.
   const ChildProcess* culprit() const {
+    if (first_lost_ != nullptr) return first_lost_;
     for (const auto* c : exit_order_)
       if (c->name() != kClockName && abnormal(*c) && c->exit_code() != ExitCode::kExitAborted &&
           stopped_by_launcher_.count(c) == 0)
@@ -249,16 +315,19 @@ class Supervisor {
       clock_message = (*result)["message"].get<std::string>();
     if (result && result->contains("failed_participant"))
       clock_names = (*result)["failed_participant"].get<std::string>();
+    const auto stopped = stopped_how_.find(failure);
+    const std::string how =
+        stopped != stopped_how_.end() ? stopped->second : failure->describe_exit();
     if (failure->name() == kClockName)
       return {failure->exit_code() == ExitCode::kExitTimeout ? ExitCode::kExitTimeout
                                                              : ExitCode::kExitFailed,
-              "the clock ended the run (" + failure->describe_exit() + ")" +
+              "the clock ended the run (" + how + ")" +
                   (clock_message.empty() ? "" : ": " + clock_message)};
     if (failure->exit_code() == ExitCode::kExitAborted && !remote_abort.empty())
       return {ExitCode::kExitFailed, "the run was aborted: " + remote_abort};
     return {
         ExitCode::kExitFailed,
-        "process '" + failure->name() + "' failed (" + failure->describe_exit() + ")" +
+        "process '" + failure->name() + "' failed (" + how + ")" +
             (clock_names == failure->name() && !clock_message.empty() ? ": " + clock_message : "")};
   }
 
@@ -270,6 +339,9 @@ class Supervisor {
   std::map<int, std::pair<ChildProcess*, std::unique_ptr<LineBuffer>>> streams_;
   std::vector<const ChildProcess*> exit_order_;
   std::set<const ChildProcess*> stopped_by_launcher_;
+  const ChildProcess* first_lost_ = nullptr;  // the first seen dying or stopped unannounced
+  std::map<const ChildProcess*, std::string> stopped_how_;  // "stopped by signal 19 (...)"
+  std::optional<SteadyClock::time_point> terminate_at_;
   bool stopping_ = false;
   bool interrupted_ = false;
   bool services_stopping_ = false;

@@ -11,20 +11,36 @@
 #include <stdexcept>
 #include <utility>
 
+#include "maglev/runtime/launcher_notices.hpp"
+
 extern char** environ;
 
 namespace maglev::launcher {
 
-ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv)
+ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, bool notices)
     : name_(std::move(name)) {
   int out_pipe[2];
   int err_pipe[2];
-  if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0)
+  int in_pipe[2] = {-1, -1};
+  if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0 ||
+      (notices && pipe2(in_pipe, O_CLOEXEC) != 0))
     throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
+  std::vector<std::string> environment;
+  for (char** variable = environ; *variable != nullptr; ++variable)
+    if (std::strncmp(*variable, runtime::kLauncherNoticesVariable,
+                     std::strlen(runtime::kLauncherNoticesVariable)) != 0)
+      environment.emplace_back(*variable);
+  if (notices) {
+    posix_spawn_file_actions_adddup2(&actions, in_pipe[0], STDIN_FILENO);
+    environment.push_back(std::string(runtime::kLauncherNoticesVariable) + "=0");
+  }
+  std::vector<char*> env;
+  for (auto& variable : environment) env.push_back(variable.data());
+  env.push_back(nullptr);
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
   // Own process group: a terminal's Ctrl-C reaches the launcher only, which stops the
@@ -35,18 +51,21 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv)
   for (auto& arg : argv) args.push_back(arg.data());
   args.push_back(nullptr);
   // posix_spawnp: a bare program name ("node") is looked up on PATH.
-  const int rc = posix_spawnp(&pid_, args[0], &actions, &attributes, args.data(), environ);
+  const int rc = posix_spawnp(&pid_, args[0], &actions, &attributes, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   close(out_pipe[1]);
   close(err_pipe[1]);
+  if (notices) close(in_pipe[0]);
   if (rc != 0) {
     close(out_pipe[0]);
     close(err_pipe[0]);
+    if (notices) close(in_pipe[1]);
     throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
   }
   stdout_fd_ = out_pipe[0];
   stderr_fd_ = err_pipe[0];
+  notices_fd_ = notices ? in_pipe[1] : -1;
   running_ = true;
 }
 
@@ -58,6 +77,7 @@ ChildProcess::~ChildProcess() {
   }
   close_stdout();
   close_stderr();
+  if (notices_fd_ >= 0) close(notices_fd_);
 }
 
 void ChildProcess::close_stdout() {
@@ -74,8 +94,16 @@ void ChildProcess::send_signal(int signal_number) const {
   if (running_) kill(pid_, signal_number);
 }
 
+void ChildProcess::tell_lost(const std::string& lost, const std::string& why) const {
+  if (!running_ || notices_fd_ < 0) return;
+  const std::string line = runtime::format_lost_notice({lost, why});
+  // A few short lines into an empty pipe: never blocks. SIGPIPE is ignored by maglev-run.
+  if (write(notices_fd_, line.data(), line.size()) < 0) return;
+}
+
 void ChildProcess::set_exited(int wait_status) {
   running_ = false;
+  stop_signal_ = 0;
   if (WIFEXITED(wait_status)) {
     exit_code_ = WEXITSTATUS(wait_status);
     term_signal_ = 0;

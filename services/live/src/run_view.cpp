@@ -23,6 +23,8 @@ std::string state_name(int state) {
       return "done";
     case control::FAILED:
       return "failed";
+    case control::ABORTED:
+      return "aborted";
     default:
       return "unknown";
   }

@@ -60,6 +60,18 @@ LockstepSession::LockstepSession(DdsContext& dds, SessionOptions options, Lockst
                 TypeSupport(std::make_unique<control::StepGrantPubSubType>().release())),
       kControlReaderProfile, grant_listener_.get(),
       StatusMask::data_available() << StatusMask::liveliness_changed());
+  launcher_notices_ = std::make_unique<LauncherNotices>(
+      [this](const LostProcess& lost) { on_launcher_notice(lost); });
+}
+
+// maglev-run saw the clock die or stop: no grant will come, and no verdict needs to wait
+// for its silence. (The others' deaths are the clock's business: it aborts the run.)
+void LockstepSession::on_launcher_notice(const LostProcess& lost) {
+  if (lost.name != kClockProcessName) return;
+  const std::lock_guard lock(mutex_);
+  if (run_complete_ || ended_locked()) return;
+  clock_lost_ = true;
+  fail_locked("lost the clock: " + lost.why + " (seen by maglev-run)");
 }
 
 // The clock's writer went away. Its last grant (an abort, the end) may still be on its way
@@ -75,6 +87,12 @@ void LockstepSession::on_clock_lost(const std::string& how) {
 
 void LockstepSession::heartbeat_locked() {
   const auto now = Clock::now();
+  // This thread itself did not run for a while (the process stopped, or starved of CPU): the
+  // clock's silence meanwhile may be ours, so it gets a full timeout again before the verdict.
+  if (last_heartbeat_check_ != Clock::time_point{} &&
+      now - last_heartbeat_check_ > 2 * heartbeat_interval() + std::chrono::milliseconds(50))
+    last_grant_heard_ = std::max(last_grant_heard_, now);
+  last_heartbeat_check_ = now;
   if (status_sent_ && now - last_status_sent_ >= heartbeat_interval()) {
     if (!status_writer_->write(&last_status_))
       spdlog::error("{}: could not publish its status", options_.name);
@@ -240,6 +258,16 @@ void LockstepSession::wait_for_status_delivery() {
   }
 }
 
+// The clock waits for every live participant to say it heard the abort (its ABORTED
+// status) instead of for acknowledgements a dead one would never send.
+int LockstepSession::end_aborted_locked(std::unique_lock<std::mutex>& lock) {
+  end_locked(RunEnd::kAborted, abort_reason_);
+  report_locked(control::ABORTED, abort_reason_);
+  lock.unlock();
+  wait_for_status_delivery();
+  return kExitAborted;
+}
+
 int LockstepSession::run() {
   const auto started = Clock::now();
   const auto seconds_since = [](Clock::time_point t) {
@@ -255,11 +283,10 @@ int LockstepSession::run() {
       missing += std::string(missing.empty() ? "" : "; ") + "the clock";
     if (missing.empty()) break;
     {
-      const std::lock_guard lock(mutex_);
+      std::unique_lock lock(mutex_);
       if (aborted_) {
         spdlog::warn("{}: run aborted before the start: {}", options_.name, abort_reason_);
-        end_locked(RunEnd::kAborted, abort_reason_);
-        return kExitAborted;
+        return end_aborted_locked(lock);
       }
       if (missing != reported_missing) {
         report_locked(control::STARTING, "waiting for " + missing);
@@ -302,8 +329,7 @@ int LockstepSession::run() {
     }
     if (aborted_) {
       spdlog::warn("{}: run aborted: {}", options_.name, abort_reason_);
-      end_locked(RunEnd::kAborted, abort_reason_);
-      return kExitAborted;
+      return end_aborted_locked(lock);
     }
     if (run_complete_ && task_.finished()) break;
     if (stop_requested()) {

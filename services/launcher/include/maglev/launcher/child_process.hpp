@@ -1,6 +1,7 @@
 #pragma once
 // A child process started with posix_spawn in its own process group, its stdout and stderr
-// on pipes. Killed and reaped if still running when the object goes.
+// on pipes. Killed and reaped if still running when the object goes. With notices, its stdin
+// is a pipe the launcher writes its notices to (maglev/runtime/launcher_notices.hpp).
 
 #include <sys/types.h>
 
@@ -11,7 +12,7 @@ namespace maglev::launcher {
 
 class ChildProcess {
  public:
-  ChildProcess(std::string name, std::vector<std::string> argv);
+  ChildProcess(std::string name, std::vector<std::string> argv, bool notices = false);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -24,6 +25,12 @@ class ChildProcess {
   void close_stderr();
 
   void send_signal(int signal_number) const;
+  // Tells a running child with notices that `lost` died or stopped (nothing if it has none,
+  // or has gone: the pipe's EPIPE is ignored).
+  void tell_lost(const std::string& lost, const std::string& why) const;
+  // Stopped by a signal (SIGSTOP, SIGTSTP): a waitpid(WUNTRACED) status; cleared by SIGCONT.
+  void set_stopped(int stop_signal) { stop_signal_ = stop_signal; }
+  int stop_signal() const { return stop_signal_; }
   bool running() const { return running_; }
   // Records the waitpid() status of this child.
   void set_exited(int wait_status);
@@ -36,6 +43,8 @@ class ChildProcess {
   pid_t pid_ = -1;
   int stdout_fd_ = -1;
   int stderr_fd_ = -1;
+  int notices_fd_ = -1;  // the write end of the child's stdin, with notices
+  int stop_signal_ = 0;
   bool running_ = false;
   int exit_code_ = 0;
   int term_signal_ = 0;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "maglev/runtime/dds_context.hpp"
+#include "maglev/runtime/launcher_notices.hpp"
 #include "maglev_common.h"
 
 namespace maglev::runtime {
@@ -54,7 +55,7 @@ struct SessionOptions {
   std::int64_t base_step_ns = 0;  // real time: to know each step's deadline
   // Nothing from the clock for this long (no grant, no heartbeat): the run ends here. Every
   // participant repeats its status as often, so the clock sees a silent one as lost.
-  double liveliness_timeout_s = 1.0;
+  double liveliness_timeout_s = 0.25;
 };
 
 // Destroy the DdsContext before the session: its entities' listener threads call into it.
@@ -92,6 +93,7 @@ class LockstepSession {
   // Heartbeats: a status repeated kHeartbeatsPerTimeout times per liveliness timeout.
   static constexpr int kHeartbeatsPerTimeout = 5;
   void on_clock_lost(const std::string& how);
+  void on_launcher_notice(const LostProcess& lost);
   void heartbeat_locked();
   std::chrono::steady_clock::duration heartbeat_interval() const;
   void after_change_locked();
@@ -99,6 +101,7 @@ class LockstepSession {
   void fail_locked(const std::string& message);
   void end_locked(RunEnd how, const std::string& why);
   void wait_for_status_delivery();
+  int end_aborted_locked(std::unique_lock<std::mutex>& lock);
 
   SessionOptions options_;
   LockstepTask& task_;
@@ -129,9 +132,12 @@ class LockstepSession {
   std::string clock_gone_how_;
   std::chrono::steady_clock::time_point clock_gone_at_;
   std::chrono::steady_clock::time_point last_grant_heard_;
+  std::chrono::steady_clock::time_point last_heartbeat_check_{};
   std::unique_ptr<GrantListener> grant_listener_;
   eprosima::fastdds::dds::DataWriter* status_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* grant_reader_ = nullptr;
+  // Last: its thread calls into the session, so it stops first.
+  std::unique_ptr<LauncherNotices> launcher_notices_;
 };
 
 }  // namespace maglev::runtime
