@@ -13,6 +13,7 @@ to end it: "all exited" is then the others) and is killed by this script afterwa
 
   bench/faults/fault_matrix.py [--kinds plant,controller,...] [--signals KILL,STOP]
                                [--duration-s S] [--domain N] [--smoke] [--by-hand] [--json FILE]
+                               [--liveliness-s S]
 
 Binaries from MAGLEV_BIN_DIR (default build/bin). Prints a markdown table (docs/reliability.md).
 """
@@ -261,6 +262,8 @@ def main():
     parser.add_argument("--duration-s", type=float, default=3.0)
     parser.add_argument("--domain", type=int, default=218)
     parser.add_argument("--smoke", action="store_true")
+    parser.add_argument("--liveliness-s", type=float,
+                        help="the run's lockstep.liveliness_timeout_s (default: the scenario's)")
     parser.add_argument("--by-hand", action="store_true",
                         help="start the processes from --print-commands, without maglev-run")
     parser.add_argument("--json")
@@ -271,6 +274,8 @@ def main():
     with tempfile.TemporaryDirectory(prefix="maglev-fault-matrix-") as tmp:
         text = open(os.path.join(ROOT, "scenarios", "bogie_damped.pbtxt")).read()
         text = text.replace("duration_s: 3.0", f"duration_s: {args.duration_s}", 1)
+        if args.liveliness_s is not None:
+            text = text.replace("lockstep {", f"lockstep {{\n  liveliness_timeout_s: {args.liveliness_s}", 1)
         open(os.path.join(tmp, "faults.pbtxt"), "w").write(text)
         rows = []
         for kind in args.kinds.split(","):

@@ -26,7 +26,7 @@ struct ClockOptions {
   double stall_timeout_s = 10.0;
   // A participant silent this long (no status, no heartbeat) is lost: the run is aborted
   // naming it. The clock repeats its latest grant as often as participants repeat statuses.
-  double liveliness_timeout_s = 0.25;
+  double liveliness_timeout_s = 0.5;
   double progress_interval_s = 1.0;
   // Real time: step k is granted at t0 + k·base_step (absolute deadlines on the monotonic
   // clock), whether or not everyone has finished step k − 1; lateness is measured and

@@ -55,7 +55,7 @@ struct SessionOptions {
   std::int64_t base_step_ns = 0;  // real time: to know each step's deadline
   // Nothing from the clock for this long (no grant, no heartbeat): the run ends here. Every
   // participant repeats its status as often, so the clock sees a silent one as lost.
-  double liveliness_timeout_s = 0.25;
+  double liveliness_timeout_s = 0.5;
 };
 
 // Destroy the DdsContext before the session: its entities' listener threads call into it.

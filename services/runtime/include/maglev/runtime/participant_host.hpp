@@ -32,7 +32,7 @@ struct HostOptions {
   std::uint32_t window_steps = 64;  // the clock's window; progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
-  double liveliness_timeout_s = 0.25;  // silence after which the clock counts as lost
+  double liveliness_timeout_s = 0.5;  // silence after which the clock counts as lost
   // The run is recorded with batches: hand every published sample to the recorder.
   bool record_batches = false;
   // Publish the batches for a live viewer too (maglev-run --live); nobody is waited for.

@@ -41,7 +41,7 @@ struct LockstepSettings {
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
   bool real_time = false;
-  double liveliness_timeout_s = 0.25;
+  double liveliness_timeout_s = 0.5;
   std::int64_t ready_timeout_ns() const;
   std::int64_t stall_timeout_ns() const;
 };
