@@ -17,10 +17,12 @@
 #include <mutex>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <thread>
 #include <tuple>
 
 #include "maglev/core/digest.hpp"
+#include "maglev/launcher/child_process.hpp"
 #include "process_runner.hpp"
 
 namespace maglev::testing {
@@ -255,20 +257,39 @@ Interrupted interrupt_controller(const TempDir& dir, int signal_number, int doma
   out.recording = dir.path("rig.mcap");
   double signalled_at = -1;
   bool killed = false;
-  out.run = run_command({bin("maglev-run"), rig.string(), "--domain", std::to_string(domain),
-                         "--record", out.recording.string()},
-                        seconds(120), [&](int, double elapsed) {
-                          const auto pids = find_processes(
-                              {"--scenario", rig.string(), "--participant", "controller"});
-                          if (pids.empty()) return;
-                          if (signalled_at < 0 && elapsed > 2.0) {
-                            for (const int pid : pids) kill(pid, signal_number);
-                            signalled_at = elapsed;
-                          } else if (signalled_at >= 0 && !killed && elapsed > signalled_at + 0.5) {
-                            for (const int pid : pids) kill(pid, SIGKILL);
-                            killed = true;
-                          }
-                        });
+  std::vector<std::string> argv = {
+      bin("maglev-run"), rig.string(),           "--domain",  std::to_string(domain),
+      "--record",        out.recording.string(), "--session", "stall"};
+  // maglev-run sees a stopped child at once (waitpid) and aborts the run, the bridge zeroing
+  // on the abort: to test the bridge's own command timeout — the last line when a controller
+  // hangs unseen — a controller to be stopped runs outside maglev-run, as if by hand.
+  std::unique_ptr<launcher::ChildProcess> by_hand;
+  if (signal_number == SIGSTOP) {
+    std::vector<std::string> print = argv;
+    print.push_back("--print-commands");
+    const auto printed = run_command(print, seconds(30));
+    std::stringstream lines(printed.out);
+    for (std::string line; std::getline(lines, line);)
+      if (line.find("--participant controller") != std::string::npos)
+        by_hand = std::make_unique<launcher::ChildProcess>(
+            "controller",
+            std::vector<std::string>{
+                "/bin/sh", "-c",
+                "exec " + line + " >" + dir.path("controller.log").string() + " 2>&1"});
+    EXPECT_TRUE(by_hand != nullptr) << printed.out << printed.err;
+    argv.insert(argv.end(), {"--skip", "controller"});
+  }
+  out.run = run_command(argv, seconds(120), [&](int, double elapsed) {
+    const auto pids = find_processes({"--scenario", rig.string(), "--participant", "controller"});
+    if (pids.empty()) return;
+    if (signalled_at < 0 && elapsed > 2.0) {
+      for (const int pid : pids) kill(pid, signal_number);
+      signalled_at = elapsed;
+    } else if (signalled_at >= 0 && !killed && elapsed > signalled_at + 0.5) {
+      for (const int pid : pids) kill(pid, SIGKILL);
+      killed = true;
+    }
+  });
   out.report = emulator.stop();
   std::cout << "controller signalled " << signal_number << " at " << signalled_at
             << " s; the emulator's report:\n"
