@@ -80,8 +80,9 @@ TEST(ProjectIdl, ParticipantStatusIsKeyedByNameAndUsesTheStateEnum) {
   const TypeRef& state = type.members[2].type;
   ASSERT_EQ(state.kind, TypeKind::kEnum);
   EXPECT_EQ(state.enumeration->name, "maglev::control::ParticipantState");
-  EXPECT_EQ(state.enumeration->enumerators,
-            (std::vector<std::string>{"STARTING", "READY", "RUNNING", "DONE", "FAILED"}));
+  EXPECT_EQ(
+      state.enumeration->enumerators,
+      (std::vector<std::string>{"STARTING", "READY", "RUNNING", "DONE", "FAILED", "ABORTED"}));
   EXPECT_EQ(type.members[3].type.kind, TypeKind::kInt64);  // completed_step
   EXPECT_EQ(type.members[7].name, "summary_json");
 }
