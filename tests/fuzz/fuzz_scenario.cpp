@@ -3,9 +3,7 @@
 // wrong, or a loaded scenario. (No side effects: models read files, such as a controller's
 // design file, only to check them.)
 #include <cstdint>
-#include <string>
 #include <string_view>
-#include <vector>
 
 #include "fuzz_check.hpp"
 #include "maglev/scenario/component_factory.hpp"
@@ -16,9 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto loaded = maglev::scenario::parse_scenario(text, "fuzz.pbtxt");
     MAGLEV_FUZZ_CHECK(loaded.text == text, "the loaded text differs from the input");
-    std::vector<std::string> everyone;
-    for (const auto& participant : loaded.plan.participants) everyone.push_back(participant.name);
-    maglev::scenario::check_components(loaded, everyone);
+    maglev::scenario::check_components(loaded, loaded.plan.names());
   } catch (const maglev::scenario::ScenarioError& error) {
     MAGLEV_FUZZ_CHECK(!error.diagnostics().empty(), "a scenario error without a diagnostic");
     for (const auto& diagnostic : error.diagnostics())

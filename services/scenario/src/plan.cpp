@@ -52,17 +52,20 @@ std::size_t ScenarioPlan::index_of(std::string_view name) const {
   return participants.size();
 }
 
+std::vector<std::string> ScenarioPlan::names() const {
+  std::vector<std::string> out;
+  for (const ParticipantPlan& plan : participants) out.push_back(plan.name);
+  return out;
+}
+
 const ParticipantPlan& ScenarioPlan::participant(std::string_view name) const {
   const std::size_t index = index_of(name);
   if (index < participants.size()) return participants[index];
-  std::string names;
-  for (const ParticipantPlan& plan : participants) {
-    if (!names.empty()) names += ", ";
-    names += plan.name;
-  }
+  std::string listed;
+  for (const std::string& known : names()) listed += (listed.empty() ? "" : ", ") + known;
   throw ScenarioError(
       Diagnostic{file, 0, 0, "",
-                 "unknown participant '" + std::string(name) + "' (scenario has: " + names + ")"});
+                 "unknown participant '" + std::string(name) + "' (scenario has: " + listed + ")"});
 }
 
 std::vector<std::size_t> find_feedthrough_cycle(const std::vector<ParticipantPlan>& participants) {

@@ -36,9 +36,7 @@ std::string error_of(std::string_view participants) {
   try {
     // As maglev-run loads it: parse, validate, plan, then build every model.
     const LoadedScenario loaded = parse_scenario(text, "t.pbtxt");
-    std::vector<std::string> everyone;
-    for (const auto& participant : loaded.plan.participants) everyone.push_back(participant.name);
-    check_components(loaded, everyone);
+    check_components(loaded, loaded.plan.names());
   } catch (const ScenarioError& error) {
     return error.what();
   }

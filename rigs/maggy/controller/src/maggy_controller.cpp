@@ -189,7 +189,7 @@ MaggyController::Ports MaggyController::declare_ports(PortList& ports, Estimator
 }
 
 MaggyController::MaggyController(const MaggyControllerConfig& config)
-    : law_(config), mode_(config.mode), port_(declare_ports(mutable_ports(), config.mode)) {}
+    : law_(config), port_(declare_ports(mutable_ports(), config.mode)) {}
 
 void MaggyController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
   const double designed_s = law_.design().sample_period_s;
@@ -197,9 +197,9 @@ void MaggyController::output(const StepContext& ctx, const InputFrame& in, Outpu
     throw ModelError("maggy controller: designed for a " + std::to_string(designed_s * 1e6) +
                      " µs period, run at " + std::to_string(ctx.period_s() * 1e6) +
                      " µs: redesign with maglev-design --sample-rate-hz");
-  const PwmDuties duties = mode_ == EstimatorMode::kFullState
-                               ? law_.update_full_state(in.get(*port_.truth_in))
-                               : law_.update(in.get(port_.field_in));
+  // Full-state mode is the one that declared the truth input.
+  const PwmDuties duties = port_.truth_in ? law_.update_full_state(in.get(*port_.truth_in))
+                                          : law_.update(in.get(port_.field_in));
   out.set(port_.duty_out, duties);
 }
 

@@ -40,6 +40,8 @@ struct ScenarioPlan {
   const ParticipantPlan& participant(std::string_view name) const;
   // Index in `participants`, or participants.size() when there is none.
   std::size_t index_of(std::string_view name) const;
+  // Every participant's name, in scenario order.
+  std::vector<std::string> names() const;
 };
 
 // The recorder's reserved participant name; it subscribes to every topic of the run.

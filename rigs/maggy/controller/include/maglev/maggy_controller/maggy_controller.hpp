@@ -108,7 +108,6 @@ class MaggyController final : public Component {
 
  private:
   MaggyControlLaw law_;
-  EstimatorMode mode_;
   Ports port_;
 };
 
