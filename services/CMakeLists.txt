@@ -4,7 +4,7 @@ maglev_library(maglev_deployment ${CMAKE_CURRENT_SOURCE_DIR}/deployment)
 maglev_library(maglev_registry ${CMAKE_CURRENT_SOURCE_DIR}/registry
   DEPS maglev_core maglev_scenario_proto maglev_idl fastrtps fastcdr nlohmann_json::nlohmann_json fmt::fmt)
 # Scenario loading, validation, plan and component factory (shared by every process).
-maglev_library(maglev_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario DEPS maglev_core maglev_registry maglev_deployment maglev_scenario_proto maglev_recording)
+maglev_library(maglev_scenario ${CMAKE_CURRENT_SOURCE_DIR}/scenario DEPS maglev_core maglev_registry maglev_deployment maglev_scenario_proto maglev_recording spdlog::spdlog)
 
 # Every executable's command line on CLI11: options, range-checked numbers, --help, bad-option
 # errors (maglev/runtime/cli.hpp; no DDS, so the tools without a DDS participant link it too).

@@ -128,8 +128,13 @@ int info(const std::filesystem::path& file, bool as_json) {
                     human_bytes(compressed), human_bytes(uncompressed)));
   print(fmt::format("messages    {}\n", scan.message_count));
   for (const auto& topic : recording.topics())
-    print(fmt::format("  {:<22} {:<34} {:>9} msgs  every {} steps, from {}\n", topic.topic,
-                      topic.type_name, topic.message_count, topic.period_steps, topic.producer));
+    print(
+        topic.topic == recording::kEventsTopic
+            ? fmt::format("  {:<22} {:<34} {:>9} msgs  the scenario's faults starting and ending\n",
+                          topic.topic, topic.type_name, topic.message_count)
+            : fmt::format("  {:<22} {:<34} {:>9} msgs  every {} steps, from {}\n", topic.topic,
+                          topic.type_name, topic.message_count, topic.period_steps,
+                          topic.producer));
   if (const auto* end_record = recording.end()) {
     const auto reason = end_record->find("reason");
     print(fmt::format("ended       {}\n", reason == end_record->end() ? "?" : reason->second));
@@ -247,6 +252,52 @@ std::string gnuplot_quote(const std::string& text) {
   return out + "\"";
 }
 
+// Vertical lines on every panel: each fault starting (red) or ending (grey), from the
+// recording's events channel, and where a run that did not complete stopped (black).
+std::string event_markers(const recording::Recording& recording) {
+  std::string script;
+  const double step_s = static_cast<double>(recording.base_step_ns()) * 1e-9;
+  const auto marker = [&](double t, const std::string& colour, const std::string& label) {
+    script += fmt::format(
+        "set arrow from {0:.9g}, graph 0 to {0:.9g}, graph 1 nohead lc rgb '{1}' dt 2 lw 1.5\n"
+        "set label {2} at {0:.9g}, graph 0.97 right rotate by 90 offset character -0.7, 0 font "
+        "',8' tc rgb '{1}'\n",
+        t, colour, gnuplot_quote(label));
+  };
+  for (const auto& topic : recording.topics()) {
+    if (topic.topic != recording::kEventsTopic) continue;
+    const auto library = idl::TypeLibrary::parse(topic.schema_text, recording::schema_label(topic));
+    const idl::Decoder decoder(library, topic.type_name);
+    const auto column = [&](const std::string& path) {
+      const auto& all = decoder.columns();
+      const auto found = std::find_if(all.begin(), all.end(),
+                                      [&](const idl::Column& c) { return c.path == path; });
+      if (found == all.end()) throw std::runtime_error("the events channel has no field " + path);
+      return static_cast<std::size_t>(found - all.begin());
+    };
+    const std::size_t fault = column("fault");
+    const std::size_t participant = column("participant");
+    const std::size_t active = column("active");
+    std::vector<idl::Value> values;
+    recording.for_each([&](const recording::RecordedTopic& t, const mcap::MessageView& message) {
+      if (&t != &topic) return;
+      decoder.decode(message.data, values);
+      const bool starts = std::get<bool>(values[active]);
+      marker(static_cast<double>(message.log_time) * 1e-9, starts ? "#c00000" : "#808080",
+             std::get<std::string>(values[fault]) + " " +
+                 std::get<std::string>(values[participant]) + (starts ? "" : " ends"));
+    });
+  }
+  if (const auto* end = recording.end()) {
+    const auto reason = end->find("reason");
+    const auto last = end->find("last_step");
+    if (reason != end->end() && reason->second != "complete" && last != end->end())
+      if (const auto step = maglev::parse_integer<std::int64_t>(last->second))
+        marker(static_cast<double>(*step + 1) * step_s, "#000000", "run ended");
+  }
+  return script;
+}
+
 int plot(const std::filesystem::path& file, const std::string& png,
          const std::vector<std::string>& topics, const std::vector<std::string>& fields,
          const std::optional<std::string>& size) {
@@ -319,7 +370,8 @@ int plot(const std::filesystem::path& file, const std::string& png,
          << gnuplot_quote(recording.run_value("scenario_name") + " — " + file.filename().string())
          << "\n"
          << "set grid\nset key outside right top\nset xlabel 'time [s]'\n"
-         << "set offsets 0, 0, graph 0.05, graph 0.05\n";
+         << "set offsets 0, 0, graph 0.05, graph 0.05\n"
+         << event_markers(recording);
   for (const auto& panel : panels) {
     script << "set title " << gnuplot_quote(panel.title) << "\nset ylabel "
            << gnuplot_quote(panel.ylabel) << "\nplot ";
@@ -414,7 +466,8 @@ int recover(const std::filesystem::path& in, const std::filesystem::path& out) {
   // Messages the run would have had, from each topic's period (>= 1, checked by open()).
   std::uint64_t expected = 0;
   for (const auto& topic : recovered.topics())
-    expected += (total + topic.period_steps - 1) / topic.period_steps;
+    if (topic.topic != recording::kEventsTopic)
+      expected += (total + topic.period_steps - 1) / topic.period_steps;
   const std::string last_step =
       report.last_log_time ? std::to_string(*report.last_log_time / base) : std::string("-");
   print(fmt::format("recovered {} chunks, {} messages, steps up to {} of {} into {}\n",

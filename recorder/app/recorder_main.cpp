@@ -120,7 +120,7 @@ class RecorderTask final : public runtime::LockstepTask {
   }
   void on_end(runtime::RunEnd how, const std::string& why) override {
     const std::string reason = how == runtime::RunEnd::kComplete ? "complete" : why;
-    writer_.close(reason, order_.complete_through());
+    writer_.close(reason, order_.complete_through(), order_.latest_step());
     spdlog::info("recorded {} messages to {} ({}){}", writer_.messages(), writer_.path().string(),
                  reason,
                  order_.missed() > 0 ? "; MISSED " + std::to_string(order_.missed()) + " samples"

@@ -7,6 +7,7 @@
 #include "maglev/core/digest.hpp"
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/idl/decoder.hpp"
+#include "maglev/recording/recording_writer.hpp"
 #include "maglev/runtime/signal_codec.hpp"
 
 namespace maglev::recording {
@@ -196,6 +197,7 @@ nlohmann::json summary_from_recording(const Recording& recording) {
   const auto base_step_ns = recording.base_step_ns();
   std::map<std::string, std::shared_ptr<void>> samples;
   recording.for_each([&](const RecordedTopic& topic, const mcap::MessageView& message) {
+    if (topic.topic == kEventsTopic) return;  // the scenario's, not a participant's
     Producer& producer = producers[topic.producer];
     producer.digest.add(message.data);
     ++producer.samples;

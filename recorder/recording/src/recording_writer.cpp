@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <map>
 #include <set>
 
 #include "maglev/runtime/embedded_idl.hpp"
 #include "maglev/runtime/process.hpp"
+#include "maglev_commonPubSubTypes.h"
 
 namespace maglev::recording {
 
@@ -24,6 +26,22 @@ mcap::WriterOptions writer_options(const RecordOptions& options) {
 std::string host_name() {
   char name[256] = {};
   return gethostname(name, sizeof name - 1) == 0 ? name : "unknown";
+}
+
+// One event as the CDR bytes of maglev::events::FaultEvent, encapsulation included.
+std::vector<std::uint8_t> event_cdr(const RecordedEvent& event) {
+  events::FaultEvent sample;
+  sample.step(event.step);
+  sample.sim_time_ns(event.sim_time_ns);
+  sample.participant(event.participant);
+  sample.fault(event.fault);
+  sample.active(event.active);
+  sample.description(event.detail);
+  events::FaultEventPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  if (!type.serialize(&sample, &payload))
+    throw std::runtime_error("CDR serialization of a fault event failed");
+  return {payload.data, payload.data + payload.length};
 }
 
 std::string iso_utc(std::uint64_t ns) {
@@ -74,6 +92,23 @@ RecordingWriter::RecordingWriter(const RecordOptions& options, const RecordingIn
         {{"producer", topic.producer}, {"period_steps", std::to_string(topic.period_steps)}}));
     sequences_.push_back(0);
   }
+  if (!info.events.empty()) {
+    events_ = info.events;
+    const std::uint16_t schema = writer_.add_schema(
+        kFaultEventType, "omgidl", runtime::self_contained_idl("maglev_common.idl"));
+    events_channel_ = writer_.add_channel(schema, kEventsTopic, "cdr", {{"kind", "events"}});
+  }
+}
+
+void RecordingWriter::write_events_through(std::int64_t step) {
+  for (;
+       next_event_ < events_.size() && static_cast<std::int64_t>(events_[next_event_].step) <= step;
+       ++next_event_) {
+    const RecordedEvent& event = events_[next_event_];
+    writer_.write_message(events_channel_, event_sequence_++,
+                          static_cast<std::uint64_t>(event.sim_time_ns), wall_clock_ns(),
+                          event_cdr(event));
+  }
 }
 
 RecordingWriter::~RecordingWriter() {
@@ -86,9 +121,9 @@ RecordingWriter::~RecordingWriter() {
   }
 }
 
-void RecordingWriter::write(std::size_t topic_index, std::uint64_t /*step*/,
-                            std::int64_t sim_time_ns, std::span<const std::uint8_t> cdr,
-                            std::uint64_t publish_time_ns) {
+void RecordingWriter::write(std::size_t topic_index, std::uint64_t step, std::int64_t sim_time_ns,
+                            std::span<const std::uint8_t> cdr, std::uint64_t publish_time_ns) {
+  write_events_through(static_cast<std::int64_t>(step));
   writer_.write_message(channel_ids_.at(topic_index), sequences_[topic_index]++,
                         static_cast<std::uint64_t>(sim_time_ns), publish_time_ns, cdr);
   ++messages_;
@@ -101,9 +136,11 @@ void RecordingWriter::flush_if_due() {
   last_flush_ = now;
 }
 
-void RecordingWriter::close(const std::string& end_reason, std::int64_t last_step) {
+void RecordingWriter::close(const std::string& end_reason, std::int64_t last_step,
+                            std::int64_t reached_step) {
   if (closed_) return;
   closed_ = true;
+  write_events_through(std::max(last_step, reached_step) + 1);
   writer_.write_metadata(kEndMetadata, {{"reason", end_reason},
                                         {"last_step", std::to_string(last_step)},
                                         {"messages", std::to_string(messages_)},

@@ -12,6 +12,12 @@ StepOrder::StepOrder(std::vector<std::uint32_t> topic_periods, std::int64_t fina
       latest_(periods_.size(), -1),
       final_step_(final_step) {}
 
+std::int64_t StepOrder::latest_step() const {
+  std::int64_t latest = -1;
+  for (const std::int64_t step : latest_) latest = std::max(latest, step);
+  return latest;
+}
+
 void StepOrder::push(std::size_t topic, std::uint64_t step, std::int64_t sim_time_ns,
                      std::vector<std::uint8_t> cdr, std::uint64_t publish_time_ns) {
   const auto signed_step = static_cast<std::int64_t>(step);

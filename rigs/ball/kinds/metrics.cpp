@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "maglev/ball/signals.hpp"
 #include "maglev/core/run_metrics.hpp"
@@ -95,6 +96,14 @@ std::string sensor_lines(const nlohmann::json& sensor) {
 
 void register_metrics(registry::Registry& registry) {
   registry.add_observer([] { return std::make_unique<BallObserver>(); });
+  // Sensor faults: the optical sensor is one channel (metres).
+  registry.add_reading_channels(
+      signal_type<BallGapReading>(),
+      reading_channels<BallGapReading>(
+          1, gap_status::kDropout, [](const BallGapReading&) { return std::size_t{1}; },
+          [](BallGapReading& r, std::size_t) {
+            return std::pair<std::span<double>, std::uint32_t&>{std::span(&r.gap_m, 1), r.status};
+          }));
   registry.add_summary({"ball", ball_lines});
   registry.add_summary({"ball_coil", [](const nlohmann::json& section) {
                           return registry::coil_energy_line("coil", "steps", section);

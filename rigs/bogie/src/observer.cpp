@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <span>
 
 #include "maglev/bogie/signals.hpp"
 #include "maglev/core/run_metrics.hpp"
@@ -139,6 +140,15 @@ class BogieObserver final : public SignalObserver {
 
 void register_observer(registry::Registry& registry) {
   registry.add_observer([] { return std::make_unique<BogieObserver>(); });
+  // Sensor faults: one channel per pole's gap sensor (metres).
+  registry.add_reading_channels(
+      signal_type<GapReadings>(),
+      reading_channels<GapReadings>(
+          kPoles, gap_status::kDropout, [](const GapReadings&) { return kPoles; },
+          [](GapReadings& r, std::size_t c) {
+            return std::pair<std::span<double>, std::uint32_t&>{std::span(&r.gap_m[c], 1),
+                                                                r.status[c]};
+          }));
 }
 
 }  // namespace maglev::rigs::bogie_rig

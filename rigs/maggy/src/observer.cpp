@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <span>
 
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/core/transient_analyzer.hpp"
@@ -140,6 +141,17 @@ class MaggyObserver final : public SignalObserver {
 
 void register_observer(registry::Registry& registry) {
   registry.add_observer([] { return std::make_unique<MaggyObserver>(); });
+  // Sensor faults: one channel per 3-axis field sensor (tesla, every axis).
+  registry.add_reading_channels(signal_type<FieldReadings>(),
+                                reading_channels<FieldReadings>(
+                                    kFieldSensors, field_status::kDropout,
+                                    [](const FieldReadings& r) {
+                                      return std::min<std::size_t>(r.sensor_count, kFieldSensors);
+                                    },
+                                    [](FieldReadings& r, std::size_t c) {
+                                      return std::pair<std::span<double>, std::uint32_t&>{
+                                          std::span(r.field_t[c]), r.status[c]};
+                                    }));
 }
 
 }  // namespace maglev::rigs::maggy_rig

@@ -43,6 +43,7 @@
 #include "maglev/runtime/process.hpp"
 #include "maglev/runtime/run_monitor.hpp"
 #include "maglev/scenario/component_factory.hpp"
+#include "maglev/scenario/faults.hpp"
 #include "maglev/scenario/scenario.hpp"
 #include "maglev/security/access_policy.hpp"
 #include "maglev/security/check.hpp"
@@ -198,6 +199,16 @@ class RemoteProgress {
   std::unique_ptr<runtime::RunMonitor> monitor_;
 };
 
+// The scenario's faults and whether the run reached each (it ran through its last step).
+void add_fault_summary(nlohmann::json& result, const scenario::LoadedScenario& loaded) {
+  if (loaded.faults.empty()) return;
+  const std::int64_t last =
+      result.value("status", "") == "ok"
+          ? loaded.plan.total_steps - 1
+          : result.value("completed_step", result.value("failed_at_step", std::int64_t{0}) - 1);
+  result["faults"] = scenario::fault_summary(loaded, last);
+}
+
 int run_fused(const LaunchOptions& args, const scenario::LoadedScenario& loaded,
               const participant::RunSettings& settings, double progress_interval) {
   launcher::ProgressLine progress;
@@ -206,8 +217,9 @@ int run_fused(const LaunchOptions& args, const scenario::LoadedScenario& loaded,
   fused.progress_interval_s = progress_interval;
   fused.on_progress = [&](const nlohmann::json& p) { progress.update(p); };
   if (settings.record) fused.record_settings = settings;
-  const nlohmann::json result = launcher::run_fused(loaded, fused);
+  nlohmann::json result = launcher::run_fused(loaded, fused);
   progress.finish();
+  add_fault_summary(result, loaded);
   if (const std::string status = result.value("status", ""); status != "ok") {
     spdlog::error("run {}: {}", status, result.value("message", std::string()));
     if (const auto& path = args.summary_json) write_json(*path, launcher::summary_json(result));
@@ -308,7 +320,8 @@ launcher::SuperviseOptions supervision(const launcher::LaunchPlan& launch,
 
 // How the launch ended, on stdout (the summary) or in the log (why it failed), and in
 // --summary-json. `never_started`: failed before step 0 was granted (see run_distributed).
-int report_outcome(const LaunchOptions& args, const launcher::Outcome& outcome, bool clock_here,
+int report_outcome(const LaunchOptions& args, const scenario::LoadedScenario& loaded,
+                   const launcher::Outcome& outcome, bool clock_here,
                    const std::optional<nlohmann::json>& clock_result, bool& never_started) {
   if (outcome.exit_code != ExitCode::kExitOk) {
     never_started = clock_result && !clock_result->value("started", true) &&
@@ -319,6 +332,7 @@ int report_outcome(const LaunchOptions& args, const launcher::Outcome& outcome, 
           clock_result ? launcher::summary_json(*clock_result) : nlohmann::json{};
       failed["status"] = "failed";
       failed["message"] = outcome.message;
+      add_fault_summary(failed, loaded);
       write_json(*path, failed);
     }
     return outcome.exit_code;
@@ -329,6 +343,7 @@ int report_outcome(const LaunchOptions& args, const launcher::Outcome& outcome, 
   }
   nlohmann::json result = *clock_result;
   result["mode"] = "distributed";
+  add_fault_summary(result, loaded);
   std::fputs(launcher::format_summary(result).c_str(), stdout);
   std::fflush(stdout);
   if (const auto& path = args.summary_json) write_json(*path, launcher::summary_json(result));
@@ -372,7 +387,8 @@ int run_distributed(const LaunchOptions& args, const scenario::LoadedScenario& l
     clock_result = read_json(supervise.result_file);
     std::filesystem::remove(supervise.result_file);
   }
-  return report_outcome(args, outcome, launch.clock.has_value(), clock_result, never_started);
+  return report_outcome(args, loaded, outcome, launch.clock.has_value(), clock_result,
+                        never_started);
 }
 
 int run(int argc, char** argv) {

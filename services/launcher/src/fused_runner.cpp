@@ -67,7 +67,7 @@ class FusedRecording final : public runtime::RecordedSampleSink {
   }
   // A run that did not complete: the recording keeps every complete step and says why.
   void close_early(const std::string& message) {
-    writer_->close(message, order_->complete_through());
+    writer_->close(message, order_->complete_through(), order_->latest_step());
   }
   nlohmann::json close_complete(std::int64_t final_step) {
     writer_->close("complete", final_step);

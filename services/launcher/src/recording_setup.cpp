@@ -1,6 +1,7 @@
 #include "maglev/launcher/recording_setup.hpp"
 
 #include "maglev/runtime/signal_codec.hpp"
+#include "maglev/scenario/faults.hpp"
 
 namespace maglev::launcher {
 
@@ -24,6 +25,10 @@ recording::RecordingInfo recording_info(const scenario::LoadedScenario& loaded,
     info.topics.push_back({input.topic, std::string(codec.idl_type_name()),
                            std::string(codec.idl_file()), producer.name, producer.period_steps});
   }
+  for (const scenario::FaultEvent& event : scenario::fault_events(loaded))
+    info.events.push_back({event.step, event.sim_time_ns, event.fault->participant,
+                           std::string(fault_kind_name(event.fault->kind)), event.active,
+                           event.fault->describe()});
   return info;
 }
 

@@ -45,6 +45,17 @@ std::string format_summary(const nlohmann::json& result) {
         text +=
             fmt::format("  [{}]\n", key.substr(section.name.size() + 1)) + section.format(value);
   }
+  if (result.contains("faults") && result["faults"].contains("list")) {
+    const auto& faults = result["faults"];
+    text += fmt::format("  faults: {:.0f} of {:.0f} began\n", number(faults, "began"),
+                        number(faults, "scheduled"));
+    for (const auto& fault : faults["list"])
+      text +=
+          fmt::format("    {} {} at {:.4g} s{}\n", fault.value("began", false) ? "*" : "-",
+                      fault.value("detail", std::string("?")), number(fault, "start_s"),
+                      fault.contains("end_s") ? fmt::format(" to {:.4g} s", number(fault, "end_s"))
+                                              : std::string(" to the end"));
+  }
   if (metrics.contains("recording")) {
     const auto& recording = metrics["recording"];
     text += fmt::format("  recording: {} ({:.0f} messages, {:.0f} missed, {:.1f} kB)\n",
@@ -56,9 +67,10 @@ std::string format_summary(const nlohmann::json& result) {
 
 nlohmann::json summary_json(const nlohmann::json& result) {
   nlohmann::json out;
-  for (const char* key : {"scenario", "mode", "run_id", "status", "message", "failed_participant",
-                          "steps", "sim_time_s", "wall_time_s", "steps_per_s", "real_time_factor",
-                          "digest", "ready_after_s", "participants", "metrics", "realtime_clock"})
+  for (const char* key :
+       {"scenario", "mode", "run_id", "status", "message", "failed_participant", "steps",
+        "sim_time_s", "wall_time_s", "steps_per_s", "real_time_factor", "digest", "ready_after_s",
+        "participants", "metrics", "realtime_clock", "faults"})
     if (result.contains(key)) out[key] = result[key];
   return out;
 }

@@ -61,7 +61,7 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
   host.real_time = lockstep.real_time;
   host.engine.skip_missing_steps = lockstep.real_time;
 
-  auto component = scenario::make_component(loaded, name);
+  auto component = scenario::make_component(loaded, name, scenario::Hosting::kOwnProcess);
   spdlog::debug("{} ({}) on domain {}, run {}, period {} steps", name, me.kind,
                 settings.dds.domain_id, settings.dds.run_id, me.period_steps);
   runtime::ParticipantHost participant(*component, host);

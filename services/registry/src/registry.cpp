@@ -42,6 +42,16 @@ void Registry::add_plot_panels(std::string idl_type, std::vector<PlotPanel> pane
   panels_.emplace_back(std::move(idl_type), std::move(panels));
 }
 
+void Registry::add_reading_channels(SignalTypeId type, ReadingChannels channels) {
+  readings_.emplace_back(type, std::move(channels));
+}
+
+const ReadingChannels* Registry::find_reading_channels(SignalTypeId type) const {
+  for (const auto& [known, channels] : readings_)
+    if (known == type) return &channels;
+  return nullptr;
+}
+
 const ParticipantKind* Registry::find_kind(std::string_view name) const {
   for (const auto& kind : kinds_)
     if (kind.name == name) return &kind;

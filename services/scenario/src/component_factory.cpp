@@ -1,11 +1,16 @@
 #include "maglev/scenario/component_factory.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
+#include <csignal>
 #include <map>
 #include <type_traits>
 
 #include "internal.hpp"
+#include "maglev/core/fault_layer.hpp"
 #include "maglev/registry/registry.hpp"
+#include "maglev/scenario/faults.hpp"
 
 namespace maglev::scenario {
 namespace detail {
@@ -133,13 +138,50 @@ PortList ports_at(const Scenario& scenario, const SourceMap& locations, const st
 
 }  // namespace detail
 
+namespace {
+
+// The participant's component, in its FaultLayer when the scenario schedules faults for it.
+std::unique_ptr<Component> make_with_faults(const LoadedScenario& loaded, std::size_t index,
+                                            Hosting hosting) {
+  auto component =
+      detail::make_component_at(loaded.scenario, loaded.locations, loaded.file_label, index);
+  auto faults = faults_of(loaded, loaded.plan.participants[index].name);
+  if (faults.empty()) return component;
+  FaultHooks hooks;
+  hooks.readings = [](SignalTypeId type) {
+    return registry::registry().find_reading_channels(type);
+  };
+  if (hosting == Hosting::kOwnProcess)
+    hooks.kill = [](const ScheduledFault& fault) {
+      spdlog::error("{}: killed by its fault at step {} (SIGKILL)", fault.participant,
+                    fault.start_step);
+      spdlog::default_logger()->flush();
+      std::raise(SIGKILL);
+    };
+  else
+    hooks.kill = [](const ScheduledFault& fault) {
+      throw ModelError("killed by its fault (" + fault.describe() + ") at step " +
+                       std::to_string(fault.start_step));
+    };
+  try {
+    return std::make_unique<FaultLayer>(std::move(component), std::move(faults), std::move(hooks));
+  } catch (const FaultRejected& rejected) {
+    detail::DiagnosticSink sink(loaded.file_label, loaded.scenario, loaded.locations);
+    sink.error("faults.fault[" + std::to_string(rejected.index()) + "]", rejected.what());
+    throw ScenarioError(sink.diagnostics());
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<maglev::Component> make_component(const LoadedScenario& loaded,
-                                                  std::string_view participant_name) {
+                                                  std::string_view participant_name,
+                                                  Hosting hosting) {
   const std::size_t index = loaded.plan.index_of(participant_name);
   if (index == loaded.plan.participants.size()) {
     loaded.plan.participant(participant_name);  // throws the "unknown participant" error
   }
-  return detail::make_component_at(loaded.scenario, loaded.locations, loaded.file_label, index);
+  return make_with_faults(loaded, index, hosting);
 }
 
 }  // namespace maglev::scenario
@@ -152,7 +194,7 @@ void check_components(const LoadedScenario& loaded, std::span<const std::string>
     const std::string& name = loaded.plan.participants[i].name;
     if (std::find(participants.begin(), participants.end(), name) == participants.end()) continue;
     try {
-      detail::make_component_at(loaded.scenario, loaded.locations, loaded.file_label, i);
+      make_with_faults(loaded, i, Hosting::kShared);
     } catch (const ScenarioError& error) {
       diagnostics.insert(diagnostics.end(), error.diagnostics().begin(), error.diagnostics().end());
     }

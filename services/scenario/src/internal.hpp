@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "maglev/core/component.hpp"
+#include "maglev/core/fault.hpp"
 #include "maglev/registry/config_check.hpp"
 #include "maglev/scenario/diagnostics.hpp"
 #include "maglev/scenario/plan.hpp"
@@ -77,6 +78,11 @@ std::unique_ptr<Component> make_component_at(const Scenario& scenario, const Sou
 // configuration the kind rejects becomes a ScenarioError at the participant's location.
 PortList ports_at(const Scenario& scenario, const SourceMap& locations, const std::string& file,
                   std::size_t index);
+
+// The faults block against the plan (participants, their outputs and reading types); reports
+// into `sink`.
+std::vector<ScheduledFault> resolve_faults(const Scenario& scenario, const ScenarioPlan& plan,
+                                           DiagnosticSink& sink);
 
 // Throws ScenarioError with the wiring problems. Builds no model (see ports_at).
 ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,

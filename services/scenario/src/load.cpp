@@ -188,8 +188,11 @@ LoadedScenario parse_scenario(std::string_view text, std::string file_label, Pla
   detail::DiagnosticSink sink(loaded.file_label, loaded.scenario, loaded.locations);
   detail::validate(loaded.scenario, sink);
   sink.throw_if_errors();
-  if (mode == PlanMode::kBuild)
+  if (mode == PlanMode::kBuild) {
     loaded.plan = detail::build_plan(loaded.scenario, loaded.locations, loaded.file_label);
+    loaded.faults = detail::resolve_faults(loaded.scenario, loaded.plan, sink);
+    sink.throw_if_errors();
+  }
   return loaded;
 }
 

@@ -238,5 +238,57 @@ TEST(CoilAmplifier, StepsEachCoilThroughTheComponentInterface) {
   }
 }
 
+// Coil faults (core/coil_condition.hpp) on one R-L coil, R = 1 Ω, L = 5 mH (τ = 5 ms).
+TEST(RlCoilFaults, AnOpenCircuitCarriesNoCurrentAndTheCoilRecoversFromZero) {
+  RlCoil coil(CoilParameters{});
+  for (int k = 0; k < 100; ++k) coil.step(2.0, 1e-4);
+  ASSERT_GT(coil.current_a(), 1.5);
+  coil.set_condition({.open = true});
+  const CoilStep open = coil.step(2.0, 1e-4);
+  EXPECT_EQ(open.mean_current_a, 0.0);
+  EXPECT_EQ(open.end_current_a, 0.0);
+  EXPECT_EQ(open.status, coil_status::kOpenCircuit);
+  coil.set_condition({});
+  const CoilStep closed = coil.step(2.0, 1e-4);
+  // From i = 0: i(h) = (v/R)(1 − e^{−h/τ}).
+  EXPECT_NEAR(closed.end_current_a, 2.0 * (1.0 - std::exp(-1e-4 / 5e-3)), 1e-12);
+}
+
+TEST(RlCoilFaults, ShortedTerminalsLetTheCurrentDecayWithTau) {
+  RlCoil coil(CoilParameters{});
+  for (int k = 0; k < 1000; ++k) coil.step(2.0, 1e-4);
+  const double before = coil.current_a();
+  coil.set_condition({.shorted = true});
+  const CoilStep shorted = coil.step(10.0, 5e-3);  // one τ, whatever the command
+  EXPECT_EQ(shorted.applied_voltage_v, 0.0);
+  EXPECT_NE(shorted.status & coil_status::kShorted, 0U);
+  EXPECT_NEAR(shorted.end_current_a, before * std::exp(-1.0), 1e-12);
+}
+
+TEST(RlCoilFaults, ASaggingSupplyAndALowerLimitClipTheCoil) {
+  RlCoil coil(CoilParameters{});  // 24 V supply, 5 A limit
+  coil.set_condition({.supply_scale = 0.25});
+  const CoilStep sagged = coil.step(20.0, 1e-4);
+  EXPECT_EQ(sagged.applied_voltage_v, 6.0);
+  EXPECT_NE(sagged.status & coil_status::kSupplySaturated, 0U);
+  coil.set_condition({.current_limit_a = 0.5});
+  for (int k = 0; k < 1000; ++k) coil.step(20.0, 1e-4);
+  EXPECT_EQ(coil.current_a(), 0.5);
+}
+
+TEST(RlCoilFaults, TheDefaultConditionChangesNoNumber) {
+  RlCoil plain(CoilParameters{});
+  RlCoil conditioned(CoilParameters{});
+  conditioned.set_condition(CoilCondition{});
+  for (int k = 0; k < 50; ++k) {
+    const double v = 30.0 * std::sin(0.3 * k);
+    const CoilStep a = plain.step(v, 1e-4);
+    const CoilStep b = conditioned.step(v, 1e-4);
+    EXPECT_EQ(a.mean_current_a, b.mean_current_a);
+    EXPECT_EQ(a.end_current_a, b.end_current_a);
+    EXPECT_EQ(a.status, b.status);
+  }
+}
+
 }  // namespace
 }  // namespace maglev::amplifier

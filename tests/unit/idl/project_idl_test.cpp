@@ -29,13 +29,15 @@ TEST(ProjectIdl, BogieFileAndItsIncludeDefineEveryTopicType) {
   for (const char* name :
        {"maglev::StepStamp", "maglev::bogie::DisturbanceLoads", "maglev::bogie::PlantState",
         "maglev::bogie::GapMeasurement", "maglev::bogie::CoilCommand", "maglev::bogie::CoilCurrent",
-        "maglev::control::ParticipantStatus", "maglev::control::StepGrant"}) {
+        "maglev::control::ParticipantStatus", "maglev::control::StepGrant",
+        "maglev::events::FaultEvent"}) {
     const StructType* type = library.find_struct(name);
     ASSERT_NE(type, nullptr) << name;
     EXPECT_EQ(type->name, name);
   }
-  // StepStamp, the two control records and the recorder's two batch types, the five bogie types.
-  EXPECT_EQ(library.structs().size(), 10u);
+  // StepStamp, the fault event, the two control records and the recorder's two batch types,
+  // the five bogie types.
+  EXPECT_EQ(library.structs().size(), 11u);
   EXPECT_EQ(library.structs().front()->name, "maglev::StepStamp");  // included file first
   EXPECT_NE(library.find_struct("::maglev::bogie::PlantState"), nullptr);
   EXPECT_EQ(library.find_struct("PlantState"), nullptr);  // fully qualified names only

@@ -19,7 +19,8 @@ const std::filesystem::path kDataDir = kSourceDir / "tests/unit/scenario/data";
 
 std::vector<std::filesystem::path> shipped_scenarios() {
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(kSourceDir / "scenarios")) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(kSourceDir / "scenarios")) {
     if (entry.path().extension() != ".pbtxt") continue;
     // A scenario that replays a recording needs that recording, and one with a Maggy
     // controller its design file: the integration tests make them and run these
@@ -62,7 +63,8 @@ TEST(ShippedScenarios, ThePlansPortsAreTheBuiltComponentsPorts) {
 // plant needs none); building the controller is what needs it.
 TEST(ShippedScenarios, MaggyScenariosPlanWithoutTheirDesignFiles) {
   int planned = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(kSourceDir / "scenarios")) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(kSourceDir / "scenarios")) {
     if (entry.path().extension() != ".pbtxt") continue;
     std::ifstream in(entry.path());
     const std::string text((std::istreambuf_iterator<char>(in)), {});

@@ -29,6 +29,8 @@ inline double clamp_gap_to_range(double gap_m, double low_m, double high_m, std:
 namespace coil_status {
 inline constexpr std::uint32_t kSupplySaturated = 1;  // command exceeded the supply voltage
 inline constexpr std::uint32_t kCurrentLimited = 2;   // current clipped at the driver's limit
+inline constexpr std::uint32_t kOpenCircuit = 4;      // coil fault: the circuit is open
+inline constexpr std::uint32_t kShorted = 8;          // coil fault: the terminals are shorted
 }  // namespace coil_status
 
 }  // namespace maglev

@@ -42,18 +42,32 @@ RlCoil::RlCoil(CoilParameters params) : params_(params) {
 // so the host sees a fault flag instead of NaN currents spreading into the plant.
 // The current limit clips the end current (the state) and the mean; it models a driver that
 // holds the current at its limit, not the exact instant the limit is reached within the step.
+// A coil fault (set_condition) opens the circuit (i = 0), shorts the terminals (v = 0), scales
+// the supply or lowers the limit; the default condition leaves every number as it was.
 CoilStep RlCoil::step(double commanded_voltage_v, double h_s) {
   if (!(h_s >= 0.0) || !std::isfinite(h_s))
     throw std::invalid_argument("coil: step length must be finite and >= 0");
 
   CoilStep result;
+  // An open circuit carries no current: the driver's voltage has nothing to drive.
+  if (condition_.open) {
+    current_a_ = 0.0;
+    result.status = coil_status::kOpenCircuit;
+    return result;
+  }
+  const double supply_v = params_.supply_v * condition_.supply_scale;
   if (std::isnan(commanded_voltage_v)) {
     result.applied_voltage_v = 0.0;
     result.status |= coil_status::kSupplySaturated;
   } else {
-    result.applied_voltage_v = std::clamp(commanded_voltage_v, -params_.supply_v, params_.supply_v);
+    result.applied_voltage_v = std::clamp(commanded_voltage_v, -supply_v, supply_v);
     if (result.applied_voltage_v != commanded_voltage_v)
       result.status |= coil_status::kSupplySaturated;
+  }
+  // Shorted terminals: 0 V across the coil whatever the command, the current decays with τ.
+  if (condition_.shorted) {
+    result.applied_voltage_v = 0.0;
+    result.status |= coil_status::kShorted;
   }
 
   const double steady_current_a = result.applied_voltage_v / params_.resistance_ohm;
@@ -72,7 +86,7 @@ CoilStep RlCoil::step(double commanded_voltage_v, double h_s) {
     result.mean_current_a = steady_current_a + offset_a * (one_minus_decay / ratio);
   }
 
-  const double limit_a = params_.current_limit_a;
+  const double limit_a = std::min(params_.current_limit_a, condition_.current_limit_a);
   if (std::abs(result.end_current_a) > limit_a) {
     result.end_current_a = std::clamp(result.end_current_a, -limit_a, limit_a);
     result.status |= coil_status::kCurrentLimited;

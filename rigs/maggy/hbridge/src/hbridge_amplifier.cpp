@@ -44,7 +44,7 @@ HBridgeChannel::HBridgeChannel(HBridgeChannelParameters params)
 // current limit on both; power from the supply P = v·ī (v is constant over the step, so
 // (1/h)∫ v·i dt = v·ī exactly). A duty beyond ±4096 is flagged kSupplySaturated.
 HBridgeStep HBridgeChannel::step(std::int32_t duty, double h_s) {
-  const double voltage_v = duty_to_voltage(duty, params_.supply_v);
+  const double voltage_v = duty_to_voltage(duty, params_.supply_v * supply_scale_);
   const amplifier::CoilStep stepped = coil_.step(voltage_v, h_s);
   HBridgeStep result;
   result.mean_current_a = stepped.mean_current_a;

@@ -26,6 +26,21 @@ struct TopicInfo {
   std::uint32_t period_steps = 1;
 };
 
+// A fault starting or ending (scenario/faults.hpp): one message on the events channel.
+struct RecordedEvent {
+  std::uint64_t step = 0;
+  std::int64_t sim_time_ns = 0;
+  std::string participant;
+  std::string fault;  // its kind: "sensor_stuck"
+  bool active = true;
+  std::string detail;
+};
+
+// The channel of a run's fault events (maglev::events::FaultEvent, idl/maglev_common.idl);
+// no participant produces it, so digests and summaries leave it out.
+inline constexpr const char* kEventsTopic = "maglev/events";
+inline constexpr const char* kFaultEventType = "maglev::events::FaultEvent";
+
 struct RecordingInfo {
   std::string scenario_name;
   std::string scenario_file;
@@ -37,6 +52,7 @@ struct RecordingInfo {
   std::int64_t total_steps = 0;
   std::string mode;  // "distributed" or "fused"
   std::vector<TopicInfo> topics;
+  std::vector<RecordedEvent> events;  // by step
 };
 
 struct RecordOptions {
@@ -57,19 +73,28 @@ class RecordingWriter {
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;
 
-  // The sample of topic `topic_index` (its index in info.topics) at `step`.
+  // The sample of topic `topic_index` (its index in info.topics) at `step`. Samples come in
+  // step order; the events of a step are written before its first sample.
   void write(std::size_t topic_index, std::uint64_t step, std::int64_t sim_time_ns,
              std::span<const std::uint8_t> cdr, std::uint64_t publish_time_ns);
   // Writes the open chunk if flush_interval_s has passed since the last one (crash safety).
   void flush_if_due();
-  // Ends the recording: a "maglev.end" metadata record (why, last step, counts), the summary.
-  void close(const std::string& end_reason, std::int64_t last_step);
+  // Ends the recording: the events through the step after the latest sample received
+  // (`reached_step`, at least last_step: where a run that ended early stopped, a kill fault's
+  // step), a "maglev.end" metadata record (why, last step, counts), the summary.
+  void close(const std::string& end_reason, std::int64_t last_step, std::int64_t reached_step = -1);
   std::uint64_t messages() const { return messages_; }
   std::uint64_t bytes_written() const { return writer_.bytes_written(); }
   const std::filesystem::path& path() const { return options_.path; }
 
  private:
+  void write_events_through(std::int64_t step);
+
   RecordOptions options_;
+  std::vector<RecordedEvent> events_;
+  std::size_t next_event_ = 0;
+  std::uint16_t events_channel_ = 0;
+  std::uint32_t event_sequence_ = 0;
   mcap::Writer writer_;
   std::vector<std::uint16_t> channel_ids_;
   std::vector<std::uint32_t> sequences_;

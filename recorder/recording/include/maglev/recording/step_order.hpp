@@ -27,6 +27,8 @@ class StepOrder {
   void drain(const Emit& emit);
   // Every step <= this is complete (−1: none).
   std::int64_t complete_through() const;
+  // The latest step any topic has a sample of (complete or not), -1 before the first.
+  std::int64_t latest_step() const;
   std::int64_t final_step() const { return final_step_; }
   // Samples that never arrived: a topic's next sample came more than one period after the
   // previous one (lockstep: always 0; real time: what the recorder missed).

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "maglev/core/component.hpp"
+#include "maglev/core/reading_channels.hpp"
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/registry/config_check.hpp"
 #include "maglev/registry/signal_codec.hpp"
@@ -81,6 +82,8 @@ class Registry {
   void add_observer(std::function<std::unique_ptr<SignalObserver>()> factory);
   void add_summary(SummarySection section);
   void add_plot_panels(std::string idl_type, std::vector<PlotPanel> panels);
+  // How sensor faults reach a reading type's channels (core/reading_channels.hpp).
+  void add_reading_channels(SignalTypeId type, ReadingChannels channels);
 
   const ParticipantKind* find_kind(std::string_view name) const;
   const std::vector<ParticipantKind>& kinds() const { return kinds_; }
@@ -90,6 +93,7 @@ class Registry {
   // File name ("maglev_bogie.idl") -> text, every IDL file of the build.
   const std::map<std::string, std::string, std::less<>>& idl_files() const { return idl_files_; }
   RunObserver make_run_observer() const;
+  const ReadingChannels* find_reading_channels(SignalTypeId type) const;
   const std::vector<SummarySection>& summary_sections() const { return summaries_; }
   // (IDL type, its panels), in registration order: the order of the default figure.
   const std::vector<std::pair<std::string, std::vector<PlotPanel>>>& plot_panels() const {
@@ -103,6 +107,7 @@ class Registry {
   std::vector<std::function<std::unique_ptr<SignalObserver>()>> observers_;
   std::vector<SummarySection> summaries_;
   std::vector<std::pair<std::string, std::vector<PlotPanel>>> panels_;
+  std::vector<std::pair<SignalTypeId, ReadingChannels>> readings_;
 };
 
 // The registry of this build, filled on first use by every registered rig.

@@ -12,10 +12,18 @@
 
 namespace maglev::scenario {
 
+// Where the component runs: what a kill fault does (core/fault_layer.hpp).
+enum class Hosting {
+  kShared,      // beside others (the fused runner): a kill fault fails it with a ModelError
+  kOwnProcess,  // its own process: a kill fault SIGKILLs the process
+};
+
 // Throws ScenarioError for an unknown participant, or naming the participant's location when
-// the model rejects its configuration.
+// the model rejects its configuration (or a fault's, when the model cannot take it). A
+// participant with faults comes wrapped in their FaultLayer.
 std::unique_ptr<maglev::Component> make_component(const LoadedScenario& loaded,
-                                                  std::string_view participant_name);
+                                                  std::string_view participant_name,
+                                                  Hosting hosting = Hosting::kShared);
 
 // Builds the model of each named participant (names not in the scenario are skipped) and
 // throws one ScenarioError listing every configuration a model rejects: what a launch checks

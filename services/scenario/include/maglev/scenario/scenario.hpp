@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "maglev/core/fault.hpp"
 #include "maglev/scenario/diagnostics.hpp"
 #include "maglev/scenario/plan.hpp"
 #include "maglev/scenario/source_map.hpp"
@@ -22,6 +24,7 @@ struct LoadedScenario {
   std::string text;            // the raw file text (recordings store it)
   SourceMap locations;         // where every written field is, for later diagnostics
   ScenarioPlan plan;
+  std::vector<ScheduledFault> faults;  // the faults block, resolved (with the plan)
 };
 
 // Whether loading builds the plan (which constructs every component once). Tools that only

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "maglev/bogie/signals.hpp"
+#include "maglev/core/coil_condition.hpp"
 #include "maglev/core/component.hpp"
 
 namespace maglev::amplifier {
@@ -32,9 +33,12 @@ class RlCoil {
   CoilStep step(double commanded_voltage_v, double h_s);
   double current_a() const { return current_a_; }
   const CoilParameters& parameters() const { return params_; }
+  // A coil fault (open, shorted, supply sag, lower limit) from the next step on.
+  void set_condition(const CoilCondition& condition) { condition_ = condition; }
 
  private:
   CoilParameters params_;
+  CoilCondition condition_;
   double current_a_ = 0.0;
 };
 
@@ -43,7 +47,7 @@ struct CoilAmplifierConfig {
 };
 
 // Input: CoilVoltages (direct feedthrough); output: CoilCurrents for the same step.
-class CoilAmplifier final : public Component {
+class CoilAmplifier final : public Component, public CoilFaultTarget {
  public:
   struct Ports {
     InputPort<CoilVoltages> command_in;
@@ -52,6 +56,10 @@ class CoilAmplifier final : public Component {
   static Ports declare_ports(PortList& ports);
   explicit CoilAmplifier(const CoilAmplifierConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
+  std::size_t coil_count() const override { return kPoles; }
+  void set_coil_condition(std::size_t coil, const CoilCondition& condition) override {
+    coils_.at(coil).set_condition(condition);
+  }
 
  private:
   std::array<RlCoil, kPoles> coils_;

@@ -44,9 +44,15 @@ class HBridgeChannel {
   HBridgeStep step(std::int32_t duty, double h_s);
   double current_a() const { return coil_.current_a(); }
   const HBridgeChannelParameters& parameters() const { return params_; }
+  // A coil fault from the next step on; a supply sag scales the PWM average too.
+  void set_condition(const CoilCondition& condition) {
+    supply_scale_ = condition.supply_scale;
+    coil_.set_condition(condition);
+  }
 
  private:
   HBridgeChannelParameters params_;
+  double supply_scale_ = 1.0;
   amplifier::RlCoil coil_;
 };
 
@@ -56,7 +62,7 @@ struct HBridgeAmplifierConfig {
 
 // Input PwmDuties on maggy/pwm_command (direct feedthrough); output SolenoidCurrents on
 // maggy/solenoid_current for the same step.
-class HBridgeAmplifier final : public Component {
+class HBridgeAmplifier final : public Component, public CoilFaultTarget {
  public:
   struct Ports {
     InputPort<PwmDuties> duty_in;
@@ -66,6 +72,10 @@ class HBridgeAmplifier final : public Component {
   explicit HBridgeAmplifier(const HBridgeAmplifierConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
   const HBridgeChannel& channel(std::size_t i) const { return channels_.at(i); }
+  std::size_t coil_count() const override { return kSolenoids; }
+  void set_coil_condition(std::size_t coil, const CoilCondition& condition) override {
+    channels_.at(coil).set_condition(condition);
+  }
 
  private:
   std::array<HBridgeChannel, kSolenoids> channels_;
