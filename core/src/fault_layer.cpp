@@ -178,11 +178,14 @@ void FaultLayer::output(const StepContext& ctx, const InputFrame& in, OutputFram
     if (written_[i] == 0) continue;
     OutputState& state = outputs_[i];
     Signal value = buffer_[i];
-    // Sensor faults change the reading; the link's (delay, loss) then change what is sent.
-    for (ActiveFault& active : faults_)
-      if (is_sensor_fault(active.fault.kind) && active.output == i &&
-          active.fault.active_at(ctx.step))
-        apply(active, value, state);
+    // Sensor faults change the reading, a dropout last (it holds what was sent, whatever the
+    // others do); the link's (delay, loss) then change what is sent.
+    for (const bool dropouts : {false, true})
+      for (ActiveFault& active : faults_)
+        if (is_sensor_fault(active.fault.kind) && active.output == i &&
+            active.fault.active_at(ctx.step) &&
+            (active.fault.kind == FaultKind::kSensorDropout) == dropouts)
+          apply(active, value, state);
     if (state.history_limit > 0) {
       state.history.push_back(value);
       if (state.history.size() > state.history_limit) state.history.erase(state.history.begin());

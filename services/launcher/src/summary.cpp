@@ -49,12 +49,14 @@ std::string format_summary(const nlohmann::json& result) {
     const auto& faults = result["faults"];
     text += fmt::format("  faults: {:.0f} of {:.0f} began\n", number(faults, "began"),
                         number(faults, "scheduled"));
-    for (const auto& fault : faults["list"])
-      text +=
-          fmt::format("    {} {} at {:.4g} s{}\n", fault.value("began", false) ? "*" : "-",
-                      fault.value("detail", std::string("?")), number(fault, "start_s"),
-                      fault.contains("end_s") ? fmt::format(" to {:.4g} s", number(fault, "end_s"))
-                                              : std::string(" to the end"));
+    for (const auto& fault : faults["list"]) {
+      // "*" it began, "-" the run ended before it; a pause or a kill happens once.
+      std::string until = " to the end";
+      if (fault.value("once", false)) until.clear();
+      if (fault.contains("end_s")) until = fmt::format(" to {:.4g} s", number(fault, "end_s"));
+      text += fmt::format("    {} {} at {:.4g} s{}\n", fault.value("began", false) ? "*" : "-",
+                          fault.value("detail", std::string("?")), number(fault, "start_s"), until);
+    }
   }
   if (metrics.contains("recording")) {
     const auto& recording = metrics["recording"];

@@ -307,7 +307,10 @@ nlohmann::json fault_summary(const LoadedScenario& loaded, std::int64_t last_ste
                             {"start_s", static_cast<double>(fault.start_step) * step_s},
                             {"detail", fault.describe()},
                             {"began", began}};
-    if (fault.end_step != kToTheEnd) entry["end_s"] = static_cast<double>(fault.end_step) * step_s;
+    if (fault.kind == FaultKind::kPause || fault.kind == FaultKind::kKill)
+      entry["once"] = true;
+    else if (fault.end_step != kToTheEnd)
+      entry["end_s"] = static_cast<double>(fault.end_step) * step_s;
     list.push_back(std::move(entry));
   }
   if (list.empty()) return nlohmann::json();

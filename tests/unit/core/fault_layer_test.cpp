@@ -144,6 +144,14 @@ TEST(FaultLayer, ADropoutHoldsTheLastPublishedValueAndFlagsIt) {
   EXPECT_DOUBLE_EQ(out[6].gaps.gap_m[0], 0.006);
 }
 
+TEST(FaultLayer, ADropoutHoldsWhatWasSentWhateverTheOtherFaultsDo) {
+  // Listed after the dropout, the bias must not be added again to the held value each step.
+  auto faulty = layer({fault(FaultKind::kSensorDropout, 3, kToTheEnd, 0),
+                       fault(FaultKind::kSensorBias, 1, kToTheEnd, 0, 0.5)});
+  const auto out = run(faulty, 8);
+  for (std::uint64_t k = 3; k < 8; ++k) EXPECT_DOUBLE_EQ(out[k].gaps.gap_m[0], 0.002 + 0.5) << k;
+}
+
 TEST(FaultLayer, ABiasAddsItsOffsetToItsChannelOnly) {
   auto faulty = layer({fault(FaultKind::kSensorBias, 2, kToTheEnd, 0, 0.5)});
   const auto out = run(faulty, 5);
