@@ -10,7 +10,6 @@
 // Exit codes: 0 fine (diff: equal), 1 diff found differences, 2 a bad or damaged file,
 // 4 bad usage.
 #include <fmt/format.h>
-#include <stdlib.h>  // mkdtemp
 
 #include <cerrno>
 #include <cmath>
@@ -31,6 +30,7 @@
 #include "maglev/launcher/summary.hpp"
 #include "maglev/mcap/recovery.hpp"
 #include "maglev/recording/analysis.hpp"
+#include "maglev/recording/gnuplot.hpp"
 #include "maglev/recording/recording.hpp"
 #include "maglev/recording/recording_writer.hpp"
 #include "maglev/registry/registry.hpp"
@@ -170,6 +170,8 @@ int export_topic(const std::filesystem::path& file, const std::string& topic,
 
 // ---------------------------------------------------------------- plot
 
+using recording::gnuplot_quote;
+
 struct Series {
   std::string topic;
   std::string field;  // column path, e.g. pole_gap_m[0]
@@ -213,29 +215,6 @@ std::vector<Panel> default_panels(const recording::Recording& recording) {
   return panels;
 }
 
-// A directory made by mkdtemp(3) under the temporary directory ($TMPDIR or /tmp), removed
-// with its contents when this goes out of scope.
-class PrivateTempDir {
- public:
-  explicit PrivateTempDir(const std::string& prefix) {
-    std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
-    if (mkdtemp(pattern.data()) == nullptr)
-      throw std::system_error(errno, std::generic_category(),
-                              "cannot create a temporary directory " + pattern);
-    path_ = pattern;
-  }
-  ~PrivateTempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  PrivateTempDir(const PrivateTempDir&) = delete;
-  PrivateTempDir& operator=(const PrivateTempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
 // --size WIDTHxHEIGHT in pixels, within what gnuplot draws sensibly.
 std::optional<std::pair<int, int>> parse_size(const std::string& text) {
   const auto x = text.find('x');
@@ -243,13 +222,6 @@ std::optional<std::pair<int, int>> parse_size(const std::string& text) {
   const auto h = x == std::string::npos ? std::nullopt : maglev::parse_int(text.substr(x + 1));
   if (!w || !h || *w < 200 || *h < 150 || *w > 10000 || *h > 20000) return std::nullopt;
   return std::pair{*w, *h};
-}
-
-std::string gnuplot_quote(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text)
-    out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
-  return out + "\"";
 }
 
 // Vertical lines on every panel: each fault starting (red) or ending (grey), from the
@@ -322,7 +294,7 @@ int plot(const std::filesystem::path& file, const std::string& png,
   }
   // One data file per topic: time, then the requested columns, in a private directory of its
   // own (mkdtemp: unique, mode 0700, never an existing path), removed however plot() ends.
-  const PrivateTempDir temp("maglev-plot");
+  const recording::PrivateTempDir temp("maglev-plot");
   const std::filesystem::path& dir = temp.path();
   std::map<std::string, std::vector<std::string>> columns_of_topic;
   for (const auto& panel : panels)
@@ -386,16 +358,7 @@ int plot(const std::filesystem::path& file, const std::string& png,
     script << "\n";
   }
   script << "unset multiplot\n";
-  const auto script_file = dir / "plot.gp";
-  std::ofstream(script_file) << script.str();
-  const std::string command = "gnuplot " + script_file.string() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("cannot run gnuplot (install gnuplot-nox)");
-  std::string output;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) output += buffer;
-  const int status = pclose(pipe);
-  if (status != 0) throw std::runtime_error("gnuplot failed: " + output);
+  recording::run_gnuplot(dir, script.str());
   std::fprintf(stderr, "wrote %s (%zu panels)\n", png.c_str(), panels.size());
   return 0;
 }

@@ -5,3 +5,4 @@ maglev_executable(maglev-recorder ${CMAKE_CURRENT_SOURCE_DIR}/../app/recorder_ma
   maglev_recording maglev_launcher maglev_participant)
 maglev_executable(maglev-rec ${CMAKE_CURRENT_SOURCE_DIR}/../app/rec_main.cpp maglev_recording maglev_launcher)
 maglev_executable(maglev-replay ${CMAKE_CURRENT_SOURCE_DIR}/../app/replay_main.cpp maglev_recording maglev_participant)
+maglev_executable(maglev-calibrate ${CMAKE_CURRENT_SOURCE_DIR}/../app/calibrate_main.cpp maglev_recording maglev_launcher)
