@@ -15,7 +15,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "maglev/bogie/model_configs.hpp"
 #include "maglev/bogie/signals.hpp"
@@ -36,20 +35,12 @@ constexpr int kExitUsage = 4;
 
 struct Arguments {
   std::string recording;
-  std::string fit;
+  std::vector<std::string> fit;
   std::optional<std::string> model;
   std::optional<std::string> out_scenario;
   std::optional<std::string> plot;
   std::optional<std::string> json;
 };
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  for (std::string item; std::getline(stream, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
 
 // The scenario's bogie plant participant (the only one a fit can be about, for now).
 scenario::Participant* bogie_plant_of(scenario::Scenario& scenario, const std::string& file) {
@@ -152,7 +143,8 @@ int run(int argc, char** argv) {
   app.add_option("RECORDING", args.recording, "the recorded run (MCAP)")->required();
   app.add_option("--fit", args.fit,
                  "parameters to fit, comma-separated: k1, k2, c, c_alpha, c_beta, mass")
-      ->required();
+      ->required()
+      ->delimiter(',');
   app.add_option("--model", args.model,
                  "the scenario whose model starts the fit (default: the recording's own)")
       ->type_name("SCENARIO");
@@ -163,7 +155,7 @@ int run(int argc, char** argv) {
   app.footer("Exit codes: 0 fitted, 2 a bad file, 4 bad usage.");
   if (const auto done = runtime::parse_command_line(app, argc, argv, kExitUsage)) return *done;
 
-  const std::vector<std::string> names = split_list(args.fit);
+  const std::vector<std::string>& names = args.fit;
   for (const auto& name : names)
     if (std::find(plant::bogie_fit_parameter_names().begin(),
                   plant::bogie_fit_parameter_names().end(),
