@@ -3,6 +3,10 @@
 // is held until the first non-zero command and falls without control. And the bridge's
 // decoder reads what it sends, impairments included.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "maglev/rig/record_decoder.hpp"
 #include "maglev/rig_emulator/rig_emulator.hpp"
@@ -147,6 +151,61 @@ TEST(RigEmulator, TheBridgesDecoderReadsItThroughImpairments) {
   EXPECT_LE(lost, 400U + 3 * (report["garbage_bursts"].get<std::uint64_t>() +
                               report["bytes_dropped"].get<std::uint64_t>()));
   EXPECT_GE(decoder.stats().resyncs, 4U);
+}
+
+// A "rig" whose truth is not the model's (--physics): the magnet's polarisation and mass, the
+// sensors' offsets and gains and the coils' R come from the file.
+TEST(RigEmulator, APhysicsFileMakesARigThatDiffersFromTheModel) {
+  const auto first_record = [](const EmulatorOptions& options) {
+    RigEmulator emulator(options);
+    std::vector<std::uint8_t> burst;
+    for (int k = 0; k < 5; ++k) burst = emulator.step();
+    return std::pair{parse_burst(burst, 3).front(), emulator.report()};
+  };
+  EmulatorOptions nominal;
+  nominal.noise_std_t = 0.0;
+  EmulatorOptions weaker = nominal;
+  weaker.physics.polarisation_t = 0.97;  // −3 %
+  weaker.physics.coil_resistance_ohm = 4.4;
+  EmulatorOptions offset = nominal;
+  offset.physics.sensor_offset_t[1] = {0.0, 0.0, 2e-3};
+  offset.physics.sensor_gain[2] = 1.05;
+  const auto [a, report_a] = first_record(nominal);
+  const auto [b, report_b] = first_record(weaker);
+  const auto [c, report_c] = first_record(offset);
+  // A weaker magnet floats lower (the equilibrium is where its weight is carried).
+  EXPECT_LT(report_b["equilibrium_z_m"].get<double>(), report_a["equilibrium_z_m"].get<double>());
+  EXPECT_DOUBLE_EQ(report_b["physics"]["polarisation_t"].get<double>(), 0.97);
+  EXPECT_DOUBLE_EQ(report_b["physics"]["coil_resistance_ohm"].get<double>(), 4.4);
+  // The readings (mT, quantised to 0.078 mT): sensor 1's z by the 2 mT offset, sensor 2 by
+  // its 5 % gain; sensor 0 as the model's.
+  EXPECT_NEAR(c.field_mt[1][2] - a.field_mt[1][2], 2.0, 0.1);
+  EXPECT_NEAR(c.field_mt[2][2], 1.05 * a.field_mt[2][2], 0.1);
+  EXPECT_EQ(c.field_mt[0][2], a.field_mt[0][2]);
+}
+
+TEST(RigEmulator, APhysicsFileWithAMistakeNamesTheFileAndTheField) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("physics-" + std::to_string(::getpid()) + ".json");
+  const auto error_of = [&](const std::string& text) {
+    std::ofstream(file) << text;
+    try {
+      load_physics(file.string());
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error_of(R"({"polarisation_t": 0.97, "sensor_gain": [1, 1, 1.02]})"), "(no error)");
+  EXPECT_NE(error_of(R"({"magnet_mass_kg": -1})").find(": magnet_mass_kg: expected a number > 0"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"sensor_offset_t": [[0, 0], [0, 0, 0], [0, 0, 0]]})")
+                .find("sensor_offset_t[0]: expected [x, y, z] in tesla"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"polarization": 1})").find("polarization: unknown field"),
+            std::string::npos);
+  EXPECT_NE(error_of("{").find("not JSON"), std::string::npos);
+  std::filesystem::remove(file);
 }
 
 }  // namespace

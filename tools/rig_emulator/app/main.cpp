@@ -100,7 +100,7 @@ struct Settings {
 
 // The command line as given (add_options), every number range-checked while it is parsed.
 struct Options {
-  std::optional<std::string> link, params, model, report, truth_log, log_level;
+  std::optional<std::string> link, params, model, report, truth_log, log_level, physics;
   std::optional<long long> sensors, seed, timestamp_start_us, garbage_bytes, rt_priority;
   std::optional<double> noise_t, initial_x_mm, initial_y_mm, initial_z_mm, watchdog_s, release_at_s,
       drop_rate, garbage_rate, stall_ms, stall_every_s, duration_s, stop_reading_at_s;
@@ -122,6 +122,10 @@ void add_options(CLI::App& app, Options& o) {
       ->type_name("V2|V4")
       ->check(runtime::check_with(
           [](const std::string& text) { maggy::maggy_parameters_by_name(text); }));
+  app.add_option("--physics", o.physics,
+                 "where the rig differs from the model: a JSON file of polarisation_t, "
+                 "magnet_mass_kg, sensor_offset_t, sensor_gain, coil_resistance_ohm")
+      ->type_name("FILE");
   app.add_option("--model", o.model, "the magnets' field model (default fast)")
       ->type_name("fast|accurate")
       ->check(runtime::one_of({"fast", "accurate"}));
@@ -185,6 +189,13 @@ Settings parse(const Options& o) {
   e.timestamp_start_us = static_cast<std::uint32_t>(o.timestamp_start_us.value_or(0));
   e.watchdog_ns = static_cast<std::int64_t>(o.watchdog_s.value_or(1.0) * 1e9);
   if (o.release_at_s) e.release_at_ns = static_cast<std::int64_t>(*o.release_at_s * 1e9);
+  if (o.physics) {
+    try {
+      e.physics = rig_emulator::load_physics(*o.physics);
+    } catch (const std::invalid_argument& error) {
+      throw runtime::UsageError(std::string("--physics: ") + error.what());
+    }
+  }
 
   auto& i = s.impairments;
   i.drop_probability = o.drop_rate.value_or(0.0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <stdexcept>
 
@@ -46,6 +47,10 @@ maggy::MaggyPlantConfig plant_config(const EmulatorOptions& options) {
   }
   config.options.source_model =
       options.accurate_model ? maggy::SourceModel::kAccurate : maggy::SourceModel::kFast;
+  if (options.physics.polarisation_t)
+    config.params.magnet.polarisation_t = *options.physics.polarisation_t;
+  if (options.physics.magnet_mass_kg)
+    config.params.magnet.mass_kg = *options.physics.magnet_mass_kg;
   config.initial_offset = options.initial_offset;
   return config;
 }
@@ -53,7 +58,20 @@ maggy::MaggyPlantConfig plant_config(const EmulatorOptions& options) {
 field_sensors::FieldSensorArrayConfig sensor_config(const EmulatorOptions& options) {
   field_sensors::FieldSensorArrayConfig config;
   config.seed = derive_seed(options.seed, "rig-emulator", 0);
-  for (auto& sensor : config.sensors) sensor.noise_std_t = options.noise_std_t;
+  for (std::size_t i = 0; i < config.sensors.size(); ++i) {
+    auto& sensor = config.sensors[i];
+    sensor.noise_std_t = options.noise_std_t;
+    sensor.bias_t = options.physics.sensor_offset_t.at(i);
+    sensor.gain = options.physics.sensor_gain.at(i);
+  }
+  return config;
+}
+
+hbridge::HBridgeAmplifierConfig amplifier_config(const EmulatorOptions& options) {
+  hbridge::HBridgeAmplifierConfig config;
+  if (options.physics.coil_resistance_ohm)
+    for (auto& channel : config.channels)
+      channel.resistance_ohm = *options.physics.coil_resistance_ohm;
   return config;
 }
 
@@ -63,7 +81,7 @@ RigEmulator::RigEmulator(const EmulatorOptions& options)
     : options_(options),
       plant_(std::make_unique<maggy::MaggyPlant>(plant_config(options))),
       sensors_(std::make_unique<field_sensors::FieldSensorArray>(sensor_config(options))),
-      amplifier_(std::make_unique<hbridge::HBridgeAmplifier>(hbridge::HBridgeAmplifierConfig{})) {
+      amplifier_(std::make_unique<hbridge::HBridgeAmplifier>(amplifier_config(options))) {
   if (options_.sensor_count < 1 || options_.sensor_count > rig::kMaxSensors)
     throw std::invalid_argument("emulator: sensor count must be 1..3");
   if (options_.noise_std_t < 0.0) throw std::invalid_argument("emulator: noise must be >= 0");
@@ -196,6 +214,7 @@ nlohmann::json RigEmulator::report() const {
   out["parameter_set"] = options_.parameter_set;
   out["sensor_count"] = options_.sensor_count;
   out["equilibrium_z_m"] = equilibrium_z_m_;
+  out["physics"] = to_json(options_.physics);
   out["samples"] = sample_;
   out["records"] = records_;
   out["emulated_time_s"] = seconds(time_ns());
@@ -290,6 +309,78 @@ nlohmann::json Impairments::report() const {
           {"garbage_bursts", garbage_bursts_},
           {"stalls", stalls_},
           {"bursts_lost_to_stalls", bursts_lost_to_stalls_}};
+}
+
+// ---------------------------------------------------------------- physics file
+
+namespace {
+
+double finite_number(const nlohmann::json& value, const std::string& where, bool positive) {
+  if (!value.is_number() || !std::isfinite(value.get<double>()) ||
+      (positive && !(value.get<double>() > 0.0)))
+    throw std::invalid_argument(where + ": expected a " +
+                                std::string(positive ? "number > 0" : "finite number") + ", got " +
+                                value.dump());
+  return value.get<double>();
+}
+
+}  // namespace
+
+EmulatorPhysics load_physics(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot read the physics file");
+  nlohmann::json file;
+  try {
+    file = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw std::invalid_argument(path + ": not JSON: " + error.what());
+  }
+  if (!file.is_object()) throw std::invalid_argument(path + ": expected a JSON object");
+  EmulatorPhysics physics;
+  for (const auto& [key, value] : file.items()) {
+    const std::string where = path + ": " + key;
+    if (key == "polarisation_t") {
+      physics.polarisation_t = finite_number(value, where, false);
+    } else if (key == "magnet_mass_kg") {
+      physics.magnet_mass_kg = finite_number(value, where, true);
+    } else if (key == "coil_resistance_ohm") {
+      physics.coil_resistance_ohm = finite_number(value, where, true);
+    } else if (key == "sensor_gain") {
+      if (!value.is_array() || value.size() != kFieldSensors)
+        throw std::invalid_argument(where + ": expected " + std::to_string(kFieldSensors) +
+                                    " gains, one per sensor");
+      for (std::size_t i = 0; i < kFieldSensors; ++i)
+        physics.sensor_gain[i] =
+            finite_number(value[i], where + "[" + std::to_string(i) + "]", true);
+    } else if (key == "sensor_offset_t") {
+      if (!value.is_array() || value.size() != kFieldSensors)
+        throw std::invalid_argument(where + ": expected " + std::to_string(kFieldSensors) +
+                                    " offsets [x, y, z] in tesla, one per sensor");
+      for (std::size_t i = 0; i < kFieldSensors; ++i) {
+        const std::string at = where + "[" + std::to_string(i) + "]";
+        if (!value[i].is_array() || value[i].size() != 3)
+          throw std::invalid_argument(at + ": expected [x, y, z] in tesla");
+        for (std::size_t axis = 0; axis < 3; ++axis)
+          physics.sensor_offset_t[i][axis] =
+              finite_number(value[i][axis], at + "[" + std::to_string(axis) + "]", false);
+      }
+    } else {
+      throw std::invalid_argument(where +
+                                  ": unknown field (expected polarisation_t, "
+                                  "magnet_mass_kg, sensor_offset_t, sensor_gain, "
+                                  "coil_resistance_ohm)");
+    }
+  }
+  return physics;
+}
+
+nlohmann::json to_json(const EmulatorPhysics& physics) {
+  nlohmann::json out = {{"sensor_offset_t", physics.sensor_offset_t},
+                        {"sensor_gain", physics.sensor_gain}};
+  if (physics.polarisation_t) out["polarisation_t"] = *physics.polarisation_t;
+  if (physics.magnet_mass_kg) out["magnet_mass_kg"] = *physics.magnet_mass_kg;
+  if (physics.coil_resistance_ohm) out["coil_resistance_ohm"] = *physics.coil_resistance_ohm;
+  return out;
 }
 
 }  // namespace maglev::rig_emulator

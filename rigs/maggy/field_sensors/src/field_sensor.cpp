@@ -24,6 +24,8 @@ void validate(const FieldSensorParameters& p) {
     throw std::invalid_argument("field sensor: lsb_t must be finite, >= 0 and <= range_t");
   if (!(p.noise_std_t >= 0.0) || !std::isfinite(p.noise_std_t))
     throw std::invalid_argument("field sensor: noise_std_t must be finite and >= 0");
+  if (!(p.gain > 0.0) || !std::isfinite(p.gain))
+    throw std::invalid_argument("field sensor: gain must be finite and > 0");
   for (const double b : p.bias_t)
     if (!std::isfinite(b)) throw std::invalid_argument("field sensor: bias_t must be finite");
   if (!(p.drift_std_t_per_sqrt_s >= 0.0) || !std::isfinite(p.drift_std_t_per_sqrt_s))
@@ -69,7 +71,7 @@ FieldSample FieldSensor::sample(const Vec3& true_field_t, double period_s) {
   FieldSample fresh;
   for (std::size_t axis = 0; axis < 3; ++axis) {
     drift_t_[axis] += drift_scale * drift_draw[axis];
-    double y = true_field_t[axis] + params_.bias_t[axis] + drift_t_[axis] +
+    double y = params_.gain * true_field_t[axis] + params_.bias_t[axis] + drift_t_[axis] +
                params_.noise_std_t * noise_draw[axis];
     if (std::abs(y) > params_.range_t) {
       y = std::copysign(params_.range_t, y);

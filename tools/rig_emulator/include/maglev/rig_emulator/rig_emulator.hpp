@@ -44,6 +44,23 @@ class HBridgeAmplifier;
 
 namespace maglev::rig_emulator {
 
+// Where the emulated rig differs from the model (maglev-rig-emulator --physics FILE): a "rig"
+// whose truth is not the controller's model, for the shadow plant and calibration (issue 15).
+// Unset: the parameter set's value.
+struct EmulatorPhysics {
+  std::optional<double> polarisation_t;  // the levitating magnet's J
+  std::optional<double> magnet_mass_kg;
+  std::array<Vec3, kFieldSensors> sensor_offset_t{};  // added to each sensor's reading
+  std::array<double, kFieldSensors> sensor_gain{1.0, 1.0, 1.0};
+  std::optional<double> coil_resistance_ohm;  // every solenoid's R
+};
+
+// Reads a JSON file {"polarisation_t": 0.97, "magnet_mass_kg": 0.077, "sensor_offset_t":
+// [[0, 0, 2e-4], …], "sensor_gain": [1, 1, 1.02], "coil_resistance_ohm": 4.4} (every key
+// optional); throws std::invalid_argument naming the file and the field.
+EmulatorPhysics load_physics(const std::string& path);
+nlohmann::json to_json(const EmulatorPhysics& physics);
+
 struct EmulatorOptions {
   std::string parameter_set = "V2";  // V2 | V4 (both boards carry 3 sensors)
   bool accurate_model = false;       // current sheets instead of thin loops
@@ -54,6 +71,7 @@ struct EmulatorOptions {
   std::uint32_t timestamp_start_us = 0;       // the firmware's micros() at the first sample
   std::int64_t watchdog_ns = 1'000'000'000;   // the firmware's: zeros after 1 s without a command
   std::optional<std::int64_t> release_at_ns;  // release at this time instead of on a command
+  EmulatorPhysics physics;
 };
 
 struct EmulatorTruth {

@@ -33,6 +33,7 @@ struct FieldSensorParameters {
   double lsb_t = 0.0;                   // > 0: this step instead of 2·range/2^bits
   double noise_std_t = 1.0e-4;          // white Gaussian noise per axis, standard deviation
   Vec3 bias_t{};                        // constant offset per axis
+  double gain = 1.0;                    // sensitivity: reading = gain · field + offset + …
   double drift_std_t_per_sqrt_s = 0.0;  // random walk per axis: std of the drift after 1 s
   std::uint32_t latency_samples = 0;    // reading delayed by this many sensor periods
   double dropout_probability = 0.0;     // per sample: no fresh reading, last value held
