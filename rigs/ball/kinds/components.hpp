@@ -13,6 +13,7 @@
 #include "maglev/ball/controller.hpp"
 #include "maglev/ball/optical_sensor.hpp"
 #include "maglev/ball/signals.hpp"
+#include "maglev/core/coil_condition.hpp"
 #include "maglev/core/component.hpp"
 
 namespace maglev::ball {
@@ -55,7 +56,7 @@ class BallSensorComponent final : public Component {
 };
 
 // The coil behind its amplifier: the mean current over [t_k, t_k+1) under the command u_k.
-class BallAmplifierComponent final : public Component {
+class BallAmplifierComponent final : public Component, public CoilFaultTarget {
  public:
   struct Ports {
     InputPort<CoilVoltageCommand> command;
@@ -64,6 +65,10 @@ class BallAmplifierComponent final : public Component {
   static Ports declare_ports(PortList& ports);
   BallAmplifierComponent(RlCoil coil, double inductance_h);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
+  std::size_t coil_count() const override { return 1; }
+  void set_coil_condition(std::size_t, const CoilCondition& condition) override {
+    coil_.set_condition(condition);
+  }
 
  private:
   RlCoil coil_;

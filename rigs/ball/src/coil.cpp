@@ -51,13 +51,28 @@ CoilStep RlCoil::step(double commanded_voltage_v, double inductance_h, double h_
                                 " H: expected a finite value > 0");
 
   CoilStep result;
+  // An open circuit carries no current.
+  if (condition_.open) {
+    current_a_ = 0.0;
+    result.status = coil_status::kOpenCircuit;
+    return result;
+  }
+  const double supply_v = params_.supply_v * condition_.supply_scale;
   double voltage_v = 0.0;
   if (std::isnan(commanded_voltage_v)) {
     result.status |= coil_status::kSupplySaturated;
   } else {
-    voltage_v = std::clamp(commanded_voltage_v, -params_.supply_v, params_.supply_v);
+    voltage_v = std::clamp(commanded_voltage_v, -supply_v, supply_v);
     if (voltage_v != commanded_voltage_v) result.status |= coil_status::kSupplySaturated;
   }
+  // Shorted terminals: 0 V across the coil, the current decays with τ.
+  if (condition_.shorted) {
+    voltage_v = 0.0;
+    result.status |= coil_status::kShorted;
+  }
+  const double limit_a = std::min(params_.current_limit_a, condition_.current_limit_a);
+  // A limit lowered below the present current: the driver holds it at the new limit at once.
+  current_a_ = std::clamp(current_a_, -limit_a, limit_a);
   if (h_s == 0.0) {
     result.mean_current_a = result.end_current_a = current_a_;
     result.mean_voltage_v = voltage_v;
@@ -67,7 +82,6 @@ CoilStep RlCoil::step(double commanded_voltage_v, double inductance_h, double h_
   const double r = params_.resistance_ohm;
   const double tau_s = inductance_h / r;
   const double i_inf_a = voltage_v / r;
-  const double limit_a = params_.current_limit_a;
   // The response is monotone towards i_inf: it reaches ±limit only if i_inf lies beyond it.
   double t_free_s = h_s;
   double held_a = 0.0;

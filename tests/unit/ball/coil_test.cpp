@@ -113,5 +113,31 @@ TEST(BallCoil, BadInputsAreRejected) {
   EXPECT_THROW(coil_state(CoilStep{}, 0.0), std::invalid_argument);
 }
 
+// Coil faults (core/coil_condition.hpp) on the ball's coil: L = 0.4125 H, R = 11 Ω.
+TEST(BallCoil, CoilFaultsOpenShortSagAndLimit) {
+  RlCoil coil(CoilParameters{}, 1.0);
+  coil.set_condition({.open = true});
+  const CoilStep open = coil.step(10.0, 0.4125, 1e-3);
+  EXPECT_EQ(open.mean_current_a, 0.0);
+  EXPECT_EQ(coil.current_a(), 0.0);
+  EXPECT_EQ(open.status, coil_status::kOpenCircuit);
+
+  RlCoil shorted(CoilParameters{}, 1.0);
+  shorted.set_condition({.shorted = true});
+  const double tau_s = 0.4125 / 11.0;
+  const CoilStep decay = shorted.step(24.0, 0.4125, tau_s);
+  EXPECT_NEAR(decay.end_current_a, std::exp(-1.0), 1e-12);
+  EXPECT_EQ(decay.mean_voltage_v, 0.0);
+
+  RlCoil sagged(CoilParameters{});
+  sagged.set_condition({.supply_scale = 0.5});
+  EXPECT_EQ(sagged.step(20.0, 0.4125, 1e-4).mean_voltage_v, 12.0);
+
+  RlCoil limited(CoilParameters{}, 2.5);
+  limited.set_condition({.current_limit_a = 1.0});
+  limited.step(24.0, 0.4125, 1e-3);
+  EXPECT_EQ(limited.current_a(), 1.0);
+}
+
 }  // namespace
 }  // namespace maglev::ball

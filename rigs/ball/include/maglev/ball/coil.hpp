@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "maglev/ball/signals.hpp"
+#include "maglev/core/coil_condition.hpp"
 
 namespace maglev::ball {
 
@@ -45,9 +46,13 @@ class RlCoil {
 
   double current_a() const { return current_a_; }
   const CoilParameters& parameters() const { return params_; }
+  // A coil fault (open, shorted, supply sag, lower limit) from the next step on; the default
+  // condition changes no number.
+  void set_condition(const CoilCondition& condition) { condition_ = condition; }
 
  private:
   CoilParameters params_;
+  CoilCondition condition_;
   double current_a_ = 0.0;
 };
 
