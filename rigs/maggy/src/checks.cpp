@@ -122,6 +122,13 @@ void check_rig_bridge(ConfigCheck& check, const Scenario& scenario, const Partic
       bridge.saturation_timeout_s() > 60.0)
     check.error(join_path(key, "saturation_timeout_s"),
                 "expected 0 (off) .. 60 s" + got(bridge.saturation_timeout_s()));
+  check.non_negative(key, "field_band_t", bridge.field_band_t());
+  check.int_in_range(key, "field_band_records", bridge.field_band_records(), 1, 1'000'000);
+  if (check.non_negative(key, "latency_tolerance_s", bridge.latency_tolerance_s()) &&
+      bridge.latency_tolerance_s() >= 1.0)
+    check.error(join_path(key, "latency_tolerance_s"),
+                "expected 0 (off) up to 1 s" + got(bridge.latency_tolerance_s()));
+  check.int_in_range(key, "deadline_miss_cycles", bridge.deadline_miss_cycles(), 1, 1'000'000);
   if (scenario.lockstep().mode() != Lockstep::REAL_TIME)
     check.error(
         key,

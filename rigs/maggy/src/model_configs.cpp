@@ -118,6 +118,10 @@ rig::RigBridgeConfig to_rig_bridge_config(const RigBridge& bridge) {
   config.field_limit_t = bridge.field_limit_t();
   config.sensor_range_t = bridge.sensor_range_t();
   config.saturation_timeout_ns = std::llround(bridge.saturation_timeout_s() * 1e9);
+  config.field_band_t = bridge.field_band_t();
+  config.field_band_records = bridge.field_band_records();
+  config.latency_tolerance_ns = std::llround(bridge.latency_tolerance_s() * 1e9);
+  config.deadline_miss_cycles = bridge.deadline_miss_cycles();
   return config;
 }
 

@@ -20,8 +20,11 @@
 // handler itself. SIGKILL cannot be caught: the firmware's own 1 s watchdog is the last line.
 // Loss of control: commands at ±duty_limit without a break for longer than
 // saturation_timeout_s (0.25 s) — the magnet is gone — zeros for the rest of the run, and the
-// run FAILED with the time. Writes to the line are non-blocking, bounded by the command
-// timeout: a rig that stops reading fails the run naming the device; nothing hangs.
+// run FAILED with the time; the same when the field readings leave the band around step 0's
+// (field_band_t, 7.5 mT RMS over the sensors, for 50 records) or when 20 commands in a row come
+// later than latency_tolerance_s (1.2 ms) after their records, with a warning (at most once a
+// second) beyond 75 % of it (loss_detectors.hpp). Writes to the line are non-blocking, bounded by
+// the command timeout: a rig that stops reading fails the run naming the device; nothing hangs.
 //
 // --probe opens the device, sends zeros, decodes --seconds (2) of records and prints what it
 // saw (records per second, alignment, first readings in mT) as JSON: a first check of a rig.
@@ -289,6 +292,12 @@ int bridge(const BridgeOptions& args) {
   spdlog::info("{}: rig on {} ({} sensors, {} baud); command timeout {:.0f} ms, duty limit ±{}",
                name, config.device, config.sensor_count, config.baud,
                static_cast<double>(config.command_timeout_ns) * 1e-6, config.duty_limit);
+  spdlog::info(
+      "{}: loss of control: saturation {:.3f} s, field band {:.1f} mT for {} records, latency "
+      "tolerance {:.2f} ms for {} cycles (0: off)",
+      name, static_cast<double>(config.saturation_timeout_ns) * 1e-9, config.field_band_t * 1e3,
+      config.field_band_records, static_cast<double>(config.latency_tolerance_ns) * 1e-6,
+      config.deadline_miss_cycles);
   rig_bridge::RigBridge participant(std::move(setup), port);
   return participant.run();
 }

@@ -68,6 +68,8 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
       publisher_(setup_.settings.dds.run_id, {{setup_.topics.field, signal_type<FieldReadings>()},
                                               {setup_.topics.applied, signal_type<PwmDuties>()}}),
       gate_(rig::gate_options(setup_.config)),
+      field_band_(rig::field_band_options(setup_.config)),
+      deadline_(rig::deadline_options(setup_.config)),
       listener_(std::make_unique<CommandListener>(*this)) {
   // Only the field feeds the summary: the controller's observer owns the "pwm" section.
   publisher_.unobserved(kApplied);
@@ -169,6 +171,49 @@ void RigBridge::queue_locked(const rig::Outgoing& out, bool lost_control) {
 std::string RigBridge::lost_control_reason() {
   const std::lock_guard lock(io_mutex_);
   return std::exchange(lost_control_, std::string());
+}
+
+void RigBridge::report_lost_control() {
+  const std::string reason = lost_control_reason();
+  if (reason.empty()) return;
+  spdlog::error("{}: EVENT {}", setup_.name, reason);
+  if (!ended_) session_->fail(reason);
+}
+
+void RigBridge::lose_control_locked(rig::LossDetector detector, std::int64_t step,
+                                    std::int64_t time_ns, const std::string& what,
+                                    nlohmann::json details) {
+  const double t_s = static_cast<double>(time_ns) * 1e-9;
+  lost_control_ = fmt::format(
+      "loss of control at t = {:.3f} s (step {}): {}: zero duties sent, the magnet is not "
+      "levitated",
+      t_s, step, what);
+  details["detector"] = rig::detector_name(detector);
+  details["time_s"] = t_s;
+  details["step"] = step;
+  lost_control_json_ = std::move(details);
+}
+
+// The record's readings against the band around step 0's (loss_detectors.hpp); true when they
+// ended the gate (then flush_line(), and report_lost_control() once the session lock is free).
+bool RigBridge::check_field_locked(const FieldReadings& readings,
+                                   const rig::RigTimeline::Point& point, std::int64_t step) {
+  if (gate_.ended() || !field_band_.on_record(readings)) return false;
+  queue_locked(gate_.lose_control(steady_ns()), true);
+  const auto& band = field_band_.options();
+  lose_control_locked(
+      rig::LossDetector::kFieldBand, step, point.time_ns,
+      fmt::format("the field readings were {:.1f} mT (RMS over the sensors; peak {:.1f} mT) from "
+                  "step 0's for {} records in a row, beyond field_band_t = {:.1f} mT for "
+                  "field_band_records = {}: the magnet is not where a levitated one can be",
+                  field_band_.last_deviation_t() * 1e3, field_band_.run_peak_deviation_t() * 1e3,
+                  field_band_.run_records(), band.band_t * 1e3, band.records),
+      {{"deviation_t", field_band_.last_deviation_t()},
+       {"peak_deviation_t", field_band_.run_peak_deviation_t()},
+       {"records", field_band_.run_records()},
+       {"field_band_t", band.band_t},
+       {"field_band_records", band.records}});
+  return true;
 }
 
 void RigBridge::send(const rig::Outgoing& out) {
@@ -285,6 +330,7 @@ void RigBridge::read_line() {
         if (!records.empty()) {
           last_record_ns_ = now;
           session_->update([&] { on_records(records); });
+          report_lost_control();
         }
       }
     }
@@ -371,14 +417,17 @@ void RigBridge::stage_record(const rig::DecodedRecord& decoded,
   const std::int64_t step = std::min(point.step, setup_.final_step);
   std::uint32_t flags = 0;
   Arrival& slot = arrivals_[static_cast<std::size_t>(step) % arrivals_.size()];
+  const FieldReadings readings =
+      rig::to_field_readings(decoded.record, setup_.config.sensor_range_t);
+  bool lost = false;
   {
     const std::lock_guard lock(io_mutex_);
     slot = {step, decoded.arrival, std::numeric_limits<std::int64_t>::max()};
     flags = gate_.flags();
+    lost = check_field_locked(readings, point, step);
   }
-  staged.fields.push_back(
-      stage(kField, staged.fields.size(), step, point.time_ns,
-            rig::to_field_readings(decoded.record, setup_.config.sensor_range_t)));
+  if (lost) flush_line();  // the coils first; the run fails once the session lock is free
+  staged.fields.push_back(stage(kField, staged.fields.size(), step, point.time_ns, readings));
   staged.applied.push_back(stage(kApplied, staged.applied.size(), step, point.time_ns,
                                  rig::to_applied_duties(decoded.record, flags)));
   published_step_ = step;
@@ -422,6 +471,16 @@ void RigBridge::measure_jitter(const PlacedRecord& last) {
     const std::lock_guard lock(io_mutex_);
     burst_jitter_.add(std::fabs(jitter_us));
     if (std::fabs(jitter_us) > kLateUs) ++late_bursts_;
+    // Real-time lateness: the host read this burst late; the command can be no earlier.
+    const auto& deadline = deadline_.options();
+    if (deadline.tolerance_ns > 0 &&
+        jitter_us * 1e3 > deadline.warn_fraction * static_cast<double>(deadline.tolerance_ns) &&
+        lateness_warning_.should_warn(last.arrival_ns))
+      spdlog::warn(
+          "{}: the rig's records arrived {:.2f} ms late (more than {:.0f} % of latency_tolerance_s "
+          "= {:.2f} ms; {} such bursts so far): the host is not keeping up with the rig",
+          setup_.name, jitter_us * 1e-3, deadline.warn_fraction * 100,
+          static_cast<double>(deadline.tolerance_ns) * 1e-6, lateness_warning_.occurrences());
   }
   have_batch_ = true;
   last_batch_arrival_ns_ = last.arrival_ns;
@@ -449,6 +508,7 @@ void RigBridge::write(const Staged& staged) {
 
 void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command) {
   const std::int64_t now = steady_ns();
+  bool lost = false;  // this command ended the gate: loss of control
   {
     const std::lock_guard lock(io_mutex_);
     if (stamp.run_id != setup_.settings.dds.run_id) {
@@ -457,31 +517,63 @@ void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command
       run_id_warned_ = true;
       return;
     }
-    const auto out = gate_.on_command(command, now);
-    const rig::GateEvent event = gate_.take_event();
-    if (event == rig::GateEvent::kResumed)
-      spdlog::warn("{}: commands resumed at step {}", setup_.name, stamp.step);
-    if (!out) return;
-    queue_locked(*out, event == rig::GateEvent::kLostControl);
-    if (event == rig::GateEvent::kLostControl) {
-      const double saturated_ms = static_cast<double>(now - gate_.saturated_since_ns()) * 1e-6;
-      lost_control_ = fmt::format(
-          "loss of control at t = {:.3f} s (step {}): the controller held a coil at ±{} (the duty "
-          "limit) for {:.0f} ms, beyond saturation_timeout_s = {:.3f} s: zero duties sent, the "
-          "magnet is not levitated",
-          static_cast<double>(stamp.sim_time_ns) * 1e-9, stamp.step, setup_.config.duty_limit,
-          saturated_ms, static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9);
-      lost_control_json_ = {{"time_s", static_cast<double>(stamp.sim_time_ns) * 1e-9},
-                            {"step", stamp.step},
-                            {"saturated_ms", saturated_ms},
-                            {"saturation_timeout_s",
-                             static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9}};
+    const auto step = static_cast<std::int64_t>(stamp.step);
+    const Arrival& record = arrivals_[stamp.step % arrivals_.size()];
+    rig::DeadlineCheck::Verdict deadline;
+    if (record.step == step && gate_.started() && !gate_.ended())
+      deadline = deadline_.on_command(now - record.arrival_ns, now);
+    if (deadline.warn)
+      spdlog::warn(
+          "{}: the command of step {} came {:.2f} ms after its record, more than {:.0f} % of "
+          "latency_tolerance_s = {:.2f} ms ({} such commands so far, {} beyond the tolerance): "
+          "the loop is close to losing the magnet",
+          setup_.name, stamp.step, static_cast<double>(now - record.arrival_ns) * 1e-6,
+          deadline_.options().warn_fraction * 100,
+          static_cast<double>(deadline_.options().tolerance_ns) * 1e-6, deadline_.near_misses(),
+          deadline_.misses());
+    if (deadline.lost) {
+      lost = true;
+      queue_locked(gate_.lose_control(now), true);
+      const auto& options = deadline_.options();
+      lose_control_locked(
+          rig::LossDetector::kDeadline, step, stamp.sim_time_ns,
+          fmt::format("{} commands in a row came later than latency_tolerance_s = {:.2f} ms after "
+                      "their records (the last {:.2f} ms, the worst {:.2f} ms), "
+                      "deadline_miss_cycles = {}: the loop is not the one the controller was "
+                      "designed for",
+                      deadline_.run_cycles(), static_cast<double>(options.tolerance_ns) * 1e-6,
+                      static_cast<double>(now - record.arrival_ns) * 1e-6,
+                      static_cast<double>(deadline_.run_worst_latency_ns()) * 1e-6, options.cycles),
+          {{"latency_ms", static_cast<double>(now - record.arrival_ns) * 1e-6},
+           {"worst_latency_ms", static_cast<double>(deadline_.run_worst_latency_ns()) * 1e-6},
+           {"cycles", deadline_.run_cycles()},
+           {"latency_tolerance_s", static_cast<double>(options.tolerance_ns) * 1e-9},
+           {"deadline_miss_cycles", options.cycles}});
+    } else {
+      const auto out = gate_.on_command(command, now);
+      const rig::GateEvent event = gate_.take_event();
+      if (event == rig::GateEvent::kResumed)
+        spdlog::warn("{}: commands resumed at step {}", setup_.name, stamp.step);
+      if (!out) return;
+      queue_locked(*out, event == rig::GateEvent::kLostControl);
+      if (event == rig::GateEvent::kLostControl) {
+        lost = true;
+        const double saturated_ms = static_cast<double>(now - gate_.saturated_since_ns()) * 1e-6;
+        lose_control_locked(
+            rig::LossDetector::kSaturation, step, stamp.sim_time_ns,
+            fmt::format("the controller held a coil at ±{} (the duty limit) for {:.0f} ms, beyond "
+                        "saturation_timeout_s = {:.3f} s",
+                        setup_.config.duty_limit, saturated_ms,
+                        static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9),
+            {{"saturated_ms", saturated_ms},
+             {"saturation_timeout_s",
+              static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9}});
+      }
     }
   }
   flush_line();
-  if (std::string reason = lost_control_reason(); !reason.empty()) {
-    spdlog::error("{}: EVENT {}", setup_.name, reason);
-    if (!ended_) session_->fail(reason);
+  if (lost) {
+    report_lost_control();
     return;
   }
   const std::int64_t sent = steady_ns();
@@ -584,6 +676,23 @@ nlohmann::json RigBridge::rig_json_locked() const {
       {"not_finite_commands", gate_.not_finite_commands()},
       {"ignored_commands", gate_.ignored_commands()},
       {"command_timeouts", gate_.timeouts()},
+      {"loss_detectors",
+       {{"saturation_timeout_s", static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9},
+        {"field_band",
+         {{"field_band_t", field_band_.options().band_t},
+          {"field_band_records", field_band_.options().records},
+          {"peak_deviation_t", field_band_.peak_deviation_t()},
+          {"longest_run_records", field_band_.longest_run_records()}}},
+        {"deadline",
+         {{"latency_tolerance_s", static_cast<double>(deadline_.options().tolerance_ns) * 1e-9},
+          {"deadline_miss_cycles", deadline_.options().cycles},
+          {"commands", deadline_.commands()},
+          {"misses", deadline_.misses()},
+          {"longest_run_cycles", deadline_.longest_run_cycles()},
+          {"worst_latency_ms", static_cast<double>(deadline_.worst_latency_ns()) * 1e-6},
+          {"near_misses", deadline_.near_misses()},
+          {"warnings", deadline_.warnings()},
+          {"late_burst_warnings", lateness_warning_.warnings()}}}}},
       {"lost_control", lost_control_json_.is_null() ? nlohmann::json(nullptr) : [&] {
          nlohmann::json out = lost_control_json_;
          const std::lock_guard line(line_mutex_);

@@ -32,6 +32,7 @@
 #include "maglev/rig/burst_phase.hpp"
 #include "maglev/rig/command_gate.hpp"
 #include "maglev/rig/latency_histogram.hpp"
+#include "maglev/rig/loss_detectors.hpp"
 #include "maglev/rig/record_decoder.hpp"
 #include "maglev/rig/rig_bridge_config.hpp"
 #include "maglev/rig/rig_timeline.hpp"
@@ -135,7 +136,14 @@ class RigBridge final : public runtime::LockstepTask {
   void on_command(const runtime::Stamp& stamp, const PwmDuties& command);  // DDS thread
   // io_mutex_ held; then flush_line().
   void queue_locked(const rig::Outgoing& out, bool lost_control = false);
-  std::string lost_control_reason();    // the loss of control to report, once
+  std::string lost_control_reason();  // the loss of control to report, once
+  void report_lost_control();         // logs it and fails the run, if one is pending
+  // io_mutex_ held: a detector saw the magnet lost at step/time (of the run): zeros queued
+  // (then flush_line()), the reason kept for report_lost_control().
+  void lose_control_locked(rig::LossDetector detector, std::int64_t step, std::int64_t time_ns,
+                           const std::string& what, nlohmann::json details);
+  bool check_field_locked(const FieldReadings& readings, const rig::RigTimeline::Point& point,
+                          std::int64_t step);
   void flush_line();                    // no lock held
   void send(const rig::Outgoing& out);  // queue + flush; io_mutex_ not held
   std::string line_error() const;
@@ -185,8 +193,11 @@ class RigBridge final : public runtime::LockstepTask {
   std::uint64_t commands_without_record_ = 0;
   rig::DecoderStats decoder_stats_;
   bool run_id_warned_ = false;
-  std::string lost_control_;          // the loss of control, until reported
-  nlohmann::json lost_control_json_;  // the same, for the summary
+  rig::FieldBandCheck field_band_;
+  rig::DeadlineCheck deadline_;
+  rig::WarningLimiter lateness_warning_;  // the rig's records arriving late
+  std::string lost_control_;              // the loss of control, until reported
+  nlohmann::json lost_control_json_;      // the same, for the summary
 
   // Under line_mutex_ (never held during I/O): the packet to write next and the line's state.
   struct Pending {

@@ -99,6 +99,11 @@ Outgoing CommandGate::end() {
   return zeros();
 }
 
+Outgoing CommandGate::lose_control(std::int64_t now_ns) {
+  if (lost_control_ns_ == 0) lost_control_ns_ = now_ns;
+  return end();
+}
+
 GateEvent CommandGate::take_event() {
   const GateEvent event = event_;
   event_ = GateEvent::kNone;

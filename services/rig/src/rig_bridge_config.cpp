@@ -16,6 +16,7 @@ constexpr std::array<std::uint32_t, 18> kBauds = {
     921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000, 3500000, 4000000};
 // A 12-bit reading at the top of its range is 2047/2048 of it.
 constexpr double kSaturationFraction = 0.999;
+constexpr std::uint32_t kMaxLossCount = 1'000'000;
 }  // namespace
 
 bool supported_baud(std::uint32_t baud) {
@@ -48,6 +49,14 @@ void validate(const RigBridgeConfig& config) {
   if (config.silence_timeout_ns <= 0) fail("silence timeout must be > 0");
   if (config.saturation_timeout_ns < 0 || config.saturation_timeout_ns > 60'000'000'000)
     fail("saturation_timeout_s: expected 0 (off) .. 60 s");
+  if (!(config.field_band_t >= 0.0) || !std::isfinite(config.field_band_t))
+    fail("field_band_t: expected >= 0 (0: off)");
+  if (config.field_band_records < 1 || config.field_band_records > kMaxLossCount)
+    fail("field_band_records: expected 1 .. 1000000");
+  if (config.latency_tolerance_ns < 0 || config.latency_tolerance_ns >= 1'000'000'000)
+    fail("latency_tolerance_s: expected 0 (off) up to 1 s");
+  if (config.deadline_miss_cycles < 1 || config.deadline_miss_cycles > kMaxLossCount)
+    fail("deadline_miss_cycles: expected 1 .. 1000000");
 }
 
 DecoderOptions decoder_options(const RigBridgeConfig& config) {
@@ -65,6 +74,20 @@ GateOptions gate_options(const RigBridgeConfig& config) {
   options.duty_limit = config.duty_limit;
   options.latch_safe_state = config.latch_safe_state;
   options.saturation_timeout_ns = config.saturation_timeout_ns;
+  return options;
+}
+
+FieldBandOptions field_band_options(const RigBridgeConfig& config) {
+  FieldBandOptions options;
+  options.band_t = config.field_band_t;
+  options.records = config.field_band_records;
+  return options;
+}
+
+DeadlineOptions deadline_options(const RigBridgeConfig& config) {
+  DeadlineOptions options;
+  options.tolerance_ns = config.latency_tolerance_ns;
+  options.cycles = config.deadline_miss_cycles;
   return options;
 }
 

@@ -13,6 +13,8 @@
 // * Loss of control: a command at or beyond ±duty_limit on any coil, without a break, for
 //   longer than saturation_timeout (0: off) ends the gate (kLostControl): zeros, and every later
 //   command is ignored. A levitated magnet needs a fraction of full duty.
+// * lose_control(): the same end for a loss another detector saw (loss_detectors.hpp: the field
+//   readings, deadline misses).
 // * end(): zeros, and every later command is ignored. The firmware's own 1 s watchdog is the
 //   last line of defence, not the first.
 
@@ -60,6 +62,8 @@ class CommandGate {
   std::optional<Outgoing> on_tick(std::int64_t now_ns);
   // The run ended: zeros; nothing passes afterwards.
   Outgoing end();
+  // Loss of control seen elsewhere (loss_detectors.hpp) at now_ns: end() and lost_control_ns().
+  Outgoing lose_control(std::int64_t now_ns);
 
   // The event of the last on_command/on_tick call, cleared by reading it.
   GateEvent take_event();

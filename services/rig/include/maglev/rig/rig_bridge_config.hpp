@@ -14,6 +14,7 @@
 #include "maglev/core/component.hpp"
 #include "maglev/maggy/signals.hpp"
 #include "maglev/rig/command_gate.hpp"
+#include "maglev/rig/loss_detectors.hpp"
 #include "maglev/rig/record_decoder.hpp"
 
 namespace maglev::rig {
@@ -31,6 +32,11 @@ struct RigBridgeConfig {
   double sensor_range_t = 0.160;                    // readings at the range are flagged saturated
   std::int64_t silence_timeout_ns = 1'000'000'000;  // no record for this long: fail the run
   std::int64_t saturation_timeout_ns = 250'000'000;  // commands at ±duty_limit this long: lost
+  // Loss of control from the readings and the deadlines (loss_detectors.hpp has the why).
+  double field_band_t = 0.0075;                   // RMS over sensors of |B − B(step 0)|; 0: off
+  std::uint32_t field_band_records = 50;          // that many records in a row beyond it: lost
+  std::int64_t latency_tolerance_ns = 1'200'000;  // record in → command in; 0: off
+  std::uint32_t deadline_miss_cycles = 20;        // that many late commands in a row: lost
 };
 
 // Throws std::invalid_argument naming the field.
@@ -39,6 +45,8 @@ bool supported_baud(std::uint32_t baud);
 
 DecoderOptions decoder_options(const RigBridgeConfig& config);
 GateOptions gate_options(const RigBridgeConfig& config);
+FieldBandOptions field_band_options(const RigBridgeConfig& config);
+DeadlineOptions deadline_options(const RigBridgeConfig& config);
 
 // The record's field in TESLA (the firmware sends mT: this is the one conversion), per-sensor
 // kSaturated when an axis reaches the sensor's range.
