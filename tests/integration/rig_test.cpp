@@ -237,6 +237,12 @@ TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
   const auto& bridge = summary["metrics"]["rig"]["bridge"];
   EXPECT_EQ(bridge["command_timeouts"], 0) << bridge.dump(2);  // a healthy run never trips it
   EXPECT_EQ(bridge["steps_without_record"], 0) << bridge.dump(2);
+  // No loss detector came near tripping while the magnet levitated.
+  EXPECT_TRUE(bridge["lost_control"].is_null()) << bridge.dump(2);
+  const auto& detectors = bridge["loss_detectors"];
+  std::cout << "the bridge's loss detectors:\n" << detectors.dump(2) << "\n";
+  EXPECT_LT(detectors["field_band"]["peak_deviation_t"].get<double>(), 0.0075) << detectors;
+  EXPECT_LT(detectors["deadline"]["longest_run_cycles"].get<std::uint32_t>(), 50U) << detectors;
   expect_recording_opens(dir.path("rig.mcap"), steps);
 }
 
@@ -413,25 +419,44 @@ TEST(Rig, ARigThatStopsReadingItsLineFailsTheRunNamingTheDeviceAndTheBridgeExits
   EXPECT_LT(took_s, 30.0) << output;  // 8 s of run at most, and the start
 }
 
-// Issue 12, row 14: a controller that cannot hold the magnet (here: its LQR gain negated, so it
-// drives the magnet away and saturates) is a loss of control. The bridge zeroes the duties
-// and ends the run FAILED with the reason and the time — never a "complete" run that dropped
-// the magnet. The figure is the bridge's (loss declared → zeros written); the emulator
-// confirms the zeros reached the rig before its 1 s watchdog.
-TEST(Rig, AControllerPinnedAtTheDutyLimitIsALossOfControlZeroedAndFailed) {
-  TempDir dir;
+// The 1 kHz design with its LQR gain negated: it drives the magnet away and saturates.
+std::filesystem::path wrong_design(const TempDir& dir) {
   const auto design = dir.path("rig.design.json");
   designed_simulation(dir, design);
   auto wrong = read_json(design);
   for (auto& row : wrong["lqr_gain"])
     for (auto& gain : row) gain = -gain.get<double>();
-  const auto wrong_design = dir.path("wrong.design.json");
-  {
-    std::ofstream out(wrong_design);
-    out << wrong.dump();
-  }
+  const auto file = dir.path("wrong.design.json");
+  std::ofstream out(file);
+  out << wrong.dump();
+  return file;
+}
+
+// The rig scenario with the given design and the bridge's settings replaced.
+std::filesystem::path emulated_variant(
+    const TempDir& dir, const std::string& link, const std::filesystem::path& design,
+    double duration_s, std::vector<std::pair<std::string, std::string>> bridge_settings) {
+  bridge_settings.insert(bridge_settings.begin(), {{"duration_s", std::to_string(duration_s)},
+                                                   {"device", "\"" + link + "\""},
+                                                   {"design_file", "\"" + design.string() + "\""}});
+  return dir.write(
+      "rig.pbtxt",
+      scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated.pbtxt", bridge_settings));
+}
+
+// Issue 12, row 14: a controller that cannot hold the magnet (here: its LQR gain negated, so it
+// drives the magnet away and saturates) is a loss of control. The bridge zeroes the duties
+// and ends the run FAILED with the reason and the time — never a "complete" run that dropped
+// the magnet. The figure is the bridge's (loss declared → zeros written); the emulator
+// confirms the zeros reached the rig before its 1 s watchdog. The other detectors are off: the
+// field band sees this magnet go before the saturation does (loss_detectors_test.cpp; its own
+// test below), and a loaded machine can miss deadlines.
+TEST(Rig, AControllerPinnedAtTheDutyLimitIsALossOfControlZeroedAndFailed) {
+  TempDir dir;
+  const auto wrong = wrong_design(dir);
   Emulator emulator(dir);
-  const auto rig = emulated_scenario(dir, emulator.link(), wrong_design, 4.0);
+  const auto rig = emulated_variant(dir, emulator.link(), wrong, 4.0,
+                                    {{"field_band_t", "0"}, {"latency_tolerance_s", "0"}});
   const auto run =
       run_command({bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(65)),
                    "--summary-json", dir.path("rig.json").string()},
@@ -446,6 +471,10 @@ TEST(Rig, AControllerPinnedAtTheDutyLimitIsALossOfControlZeroedAndFailed) {
   EXPECT_NE(summary["message"].get<std::string>().find("loss of control at t = "),
             std::string::npos)
       << summary.dump(2);
+  EXPECT_NE(
+      summary["message"].get<std::string>().find("; detector saturation): the controller held"),
+      std::string::npos)
+      << summary.dump(2);
   EXPECT_NE(output.find("run failed: process 'bridge' failed"), std::string::npos) << output;
   const auto at_s = number_after(run, "loss of control at t = ");
   ASSERT_TRUE(at_s.has_value()) << output;
@@ -459,6 +488,106 @@ TEST(Rig, AControllerPinnedAtTheDutyLimitIsALossOfControlZeroedAndFailed) {
   ASSERT_TRUE(report["zero_after_commands_ms"].is_number()) << report.dump(2);
   EXPECT_LT(report["zero_after_commands_ms"].get<double>(), 1000.0) << report.dump(2);
   EXPECT_EQ(report["watchdog_trips"], 0) << report.dump(2);  // the bridge zeroed them
+}
+
+// What a loss-of-control run must show, whichever detector saw it: exit 1, the summary FAILED
+// with the time, the detector's name and its reason (maglev-run prints the same), zeros on the line
+// within the command timeout's bound after the loss was declared (the bridge's figure), and the
+// emulator's: zeros after the last non-zero command, long before its 1 s watchdog, which never had
+// to act. Returns the loss's time.
+struct LossFigures {
+  double at_s = 0;               // the loss, in run time
+  double zeros_ms = 0;           // the bridge: declared → zeros written
+  double emulator_zeros_ms = 0;  // the emulator: last non-zero packet → first zero packet
+};
+
+// On a machine too busy for real time a run can end otherwise (the rig's records late beyond
+// the stall timeout): then it tested nothing of the detector, and says so.
+bool lost_control(const CommandResult& run) {
+  return (run.out + run.err).find("EVENT loss of control") != std::string::npos;
+}
+
+LossFigures expect_loss_of_control(const TempDir& dir, const CommandResult& run,
+                                   const nlohmann::json& report, const std::string& detector,
+                                   const std::string& reason) {
+  LossFigures figures;
+  const std::string output = run.out + run.err;
+  std::cout << "the emulator's report:\n" << report.dump(2) << "\n";
+  EXPECT_EQ(run.exit_code, 1) << output;
+  const auto summary = read_json(dir.path("rig.json"));
+  EXPECT_EQ(summary["status"], "failed") << summary.dump(2);
+  const std::string message = summary["message"].get<std::string>();
+  EXPECT_NE(message.find("loss of control at t = "), std::string::npos) << message;
+  EXPECT_NE(message.find("; detector " + detector + "): " + reason), std::string::npos) << message;
+  EXPECT_NE(output.find("run failed: process 'bridge' failed"), std::string::npos) << output;
+  const auto at_s = number_after(run, "loss of control at t = ");
+  EXPECT_TRUE(at_s.has_value()) << output;
+  const auto zeros_ms = number_after(run, "zero duties on the line ");
+  EXPECT_TRUE(zeros_ms.has_value()) << output;
+  if (!at_s || !zeros_ms) return figures;
+  figures.at_s = *at_s;
+  figures.zeros_ms = *zeros_ms;
+  EXPECT_LT(*zeros_ms, kTimeoutMs + kSlackMs) << output;
+  EXPECT_TRUE(report["zero_after_commands_ms"].is_number()) << report.dump(2);
+  if (report["zero_after_commands_ms"].is_number())
+    figures.emulator_zeros_ms = report["zero_after_commands_ms"].get<double>();
+  EXPECT_LT(figures.emulator_zeros_ms, 1000.0) << report.dump(2);
+  EXPECT_EQ(report["watchdog_trips"], 0) << report.dump(2);  // the bridge zeroed them
+  std::cout << detector << ": loss of control at t = " << figures.at_s << " s; zeros on the line "
+            << figures.zeros_ms << " ms after it was declared; the emulator saw them "
+            << figures.emulator_zeros_ms << " ms after the last non-zero command\n";
+  return figures;
+}
+
+// Issue 12: the field readings leave what a levitated magnet produces. The negated-gain
+// controller throws the magnet off its place; with the saturation check and the deadline
+// check off, the field band alone must see it: zeros, FAILED with its reason and the time.
+TEST(Rig, FieldReadingsOutsideTheBandAreALossOfControlZeroedAndFailed) {
+  TempDir dir;
+  const auto wrong = wrong_design(dir);
+  Emulator emulator(dir);
+  const auto rig = emulated_variant(dir, emulator.link(), wrong, 4.0,
+                                    {{"saturation_timeout_s", "0"}, {"latency_tolerance_s", "0"}});
+  const auto run =
+      run_command({bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(71)),
+                   "--summary-json", dir.path("rig.json").string()},
+                  seconds(120));
+  const auto report = emulator.stop();
+  if (!lost_control(run) && too_busy(report)) GTEST_SKIP() << busy_message(report);
+  const auto figures =
+      expect_loss_of_control(dir, run, report, "field_band", "the field readings were ");
+  // 50 records beyond 7.5 mT: at least 10 ms into the run; the emulated magnet is gone in
+  // ≈ 0.1 s (68 ms in emulated time, loss_detectors_test.cpp), later when the run is slow.
+  EXPECT_GT(figures.at_s, 0.01);
+  EXPECT_LT(figures.at_s, 4.0);
+}
+
+// Issue 12: deadline misses. A latency tolerance the loop cannot meet (20 µs: the record's
+// way to the controller and back alone is ≈ 60 µs at best, docs/benchmarks.md) makes every
+// command late: after 50 in a row — 50 ms into the run at 1 kHz — the bridge zeroes the duties
+// and fails the run, after warning (beyond 75 % of the tolerance) from the first command on.
+TEST(Rig, CommandsLaterThanTheLatencyToleranceAreALossOfControlZeroedAndFailed) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  Emulator emulator(dir);
+  const auto rig = emulated_variant(
+      dir, emulator.link(), design, 4.0,
+      {{"saturation_timeout_s", "0"}, {"field_band_t", "0"}, {"latency_tolerance_s", "0.00002"}});
+  const auto run =
+      run_command({bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(72)),
+                   "--summary-json", dir.path("rig.json").string()},
+                  seconds(120));
+  const auto report = emulator.stop();
+  if (!lost_control(run) && too_busy(report)) GTEST_SKIP() << busy_message(report);
+  const auto figures = expect_loss_of_control(
+      dir, run, report, "deadline", "50 commands in a row came later than latency_tolerance_s");
+  const std::string output = run.out + run.err;
+  const auto warned = output.find("the loop is close to losing the magnet");
+  EXPECT_NE(warned, std::string::npos) << output;
+  EXPECT_LT(warned, output.find("EVENT loss of control")) << output;  // warned first
+  EXPECT_GT(figures.at_s, 0.045);  // the 50th command (step 245) at the earliest
+  EXPECT_LT(figures.at_s, 1.0);
 }
 
 // A second rig in a lab runs on its own topics: the scenario remaps the bridge and the

@@ -21,7 +21,7 @@
 // Loss of control: commands at ±duty_limit without a break for longer than
 // saturation_timeout_s (0.25 s) — the magnet is gone — zeros for the rest of the run, and the
 // run FAILED with the time; the same when the field readings leave the band around step 0's
-// (field_band_t, 7.5 mT RMS over the sensors, for 50 records) or when 20 commands in a row come
+// (field_band_t, 7.5 mT RMS over the sensors, for 50 records) or when 50 commands in a row come
 // later than latency_tolerance_s (1.2 ms) after their records, with a warning (at most once a
 // second) beyond 75 % of it (loss_detectors.hpp). Writes to the line are non-blocking, bounded by
 // the command timeout: a rig that stops reading fails the run naming the device; nothing hangs.

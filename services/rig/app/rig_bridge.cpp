@@ -185,9 +185,9 @@ void RigBridge::lose_control_locked(rig::LossDetector detector, std::int64_t ste
                                     nlohmann::json details) {
   const double t_s = static_cast<double>(time_ns) * 1e-9;
   lost_control_ = fmt::format(
-      "loss of control at t = {:.3f} s (step {}): {}: zero duties sent, the magnet is not "
-      "levitated",
-      t_s, step, what);
+      "loss of control at t = {:.3f} s (step {}; detector {}): {}: zero duties sent, the magnet "
+      "is not levitated",
+      t_s, step, rig::detector_name(detector), what);
   details["detector"] = rig::detector_name(detector);
   details["time_s"] = t_s;
   details["step"] = step;

@@ -68,7 +68,8 @@ TEST(FieldBandCheck, ZeroIsOff) {
 }
 
 TEST(DeadlineCheck, LateCommandsInARowAreALossAndNearMissesWarnOnceASecond) {
-  DeadlineOptions options;  // 1.2 ms, 20 cycles, warn beyond 75 % (0.9 ms)
+  DeadlineOptions options;  // 1.2 ms, warn beyond 75 % (0.9 ms)
+  options.cycles = 20;
   DeadlineCheck check(options);
   std::int64_t t = 0;
   const auto next = [&](std::int64_t latency_ns) {
@@ -134,7 +135,7 @@ TEST(RigBridgeConfig, TheDetectorsAreValidatedAndMapped) {
   EXPECT_NO_THROW(validate(config));
   EXPECT_EQ(field_band_options(config).band_t, 0.0075);
   EXPECT_EQ(deadline_options(config).tolerance_ns, 1'200'000);
-  EXPECT_EQ(deadline_options(config).cycles, 20U);
+  EXPECT_EQ(deadline_options(config).cycles, 50U);
   config.field_band_records = 0;
   EXPECT_THROW(validate(config), std::invalid_argument);
   config.field_band_records = 50;
@@ -248,7 +249,7 @@ TEST(LossDetectors, TheDefaultsStaySilentWhileTheEmulatedMagnetLevitates) {
 // 10 ms in 12 or 25 ms, nobody commanding — the field band trips on every one, at the latest
 // its 50 records (10 ms) after the magnet touched the base (mostly before: it is already far
 // from its place).
-// With 1.6 ms of latency the deadline check trips first, 20 ms after the first late command.
+// With 1.6 ms of latency the deadline check trips first, 50 ms after the first late command.
 TEST(LossDetectors, TheFieldBandTripsWhenTheEmulatedMagnetFalls) {
   for (const Loop& loop :
        {Loop{100.0, 2.0, 1e-3, true}, Loop{1600.0}, Loop{300.0, 2.0, 1e-3, false, true, 10.0, 12.0},
@@ -267,7 +268,7 @@ TEST(LossDetectors, TheFieldBandTripsWhenTheEmulatedMagnetFalls) {
   }
   const Outcome late = run(Loop{1600.0});
   ASSERT_TRUE(late.deadline_lost_at_s);
-  EXPECT_NEAR(*late.deadline_lost_at_s, 0.0216, 0.0011);  // 20 cycles of 1 ms after the first
+  EXPECT_NEAR(*late.deadline_lost_at_s, 0.0516, 0.0011);  // 50 cycles of 1 ms after the first
   EXPECT_LT(*late.deadline_lost_at_s, late.dropped_at_s);
 }
 

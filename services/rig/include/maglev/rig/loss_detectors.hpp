@@ -90,7 +90,7 @@ class FieldBandCheck {
 
 struct DeadlineOptions {
   std::int64_t tolerance_ns = 1'200'000;  // 0: off
-  std::uint32_t cycles = 20;              // late commands in a row: lost
+  std::uint32_t cycles = 50;              // late commands in a row: lost
   double warn_fraction = 0.75;            // a latency beyond this share of the tolerance: warn
   std::int64_t warn_interval_ns = 1'000'000'000;
 };

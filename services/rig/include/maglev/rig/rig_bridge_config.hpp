@@ -36,7 +36,7 @@ struct RigBridgeConfig {
   double field_band_t = 0.0075;                   // RMS over sensors of |B − B(step 0)|; 0: off
   std::uint32_t field_band_records = 50;          // that many records in a row beyond it: lost
   std::int64_t latency_tolerance_ns = 1'200'000;  // record in → command in; 0: off
-  std::uint32_t deadline_miss_cycles = 20;        // that many late commands in a row: lost
+  std::uint32_t deadline_miss_cycles = 50;        // that many late commands in a row: lost
 };
 
 // Throws std::invalid_argument naming the field.
