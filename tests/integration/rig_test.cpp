@@ -393,13 +393,16 @@ TEST(Rig, ARigThatStopsReadingItsLineFailsTheRunNamingTheDeviceAndTheBridgeExits
   const auto design = dir.path("rig.design.json");
   designed_simulation(dir, design);
   Emulator emulator(dir, {"--stop-reading-at-s", "1.5"});
-  // The loss-of-control check off: this run is about the line, whatever the magnet does.
+  // The loss-of-control checks off: this run is about the line, whatever the magnet does (the
+  // duties freeze when the rig stops reading, and the field band would see the magnet fall).
   const auto rig = dir.write(
       "rig.pbtxt", scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated.pbtxt",
                                     {{"duration_s", "8"},
                                      {"device", "\"" + emulator.link() + "\""},
                                      {"design_file", "\"" + design.string() + "\""},
-                                     {"saturation_timeout_s", "0"}}));
+                                     {"saturation_timeout_s", "0"},
+                                     {"field_band_t", "0"},
+                                     {"latency_tolerance_s", "0"}}));
   const auto started = std::chrono::steady_clock::now();
   const auto run = run_command(
       {bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(64))}, seconds(60));
