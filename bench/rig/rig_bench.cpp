@@ -109,7 +109,15 @@ int main(int argc, char** argv) {
                         {exe("maglev-security"), "init", lab, "--scenario", scenario_file});
       extra.insert(extra.end(), {"--security", lab});
     }
-    const nlohmann::json summary = bench::run_scenario(text, "rig", false, domain, extra);
+    // A failed run (the bridge's loss of control on a starved machine) still stops the
+    // emulator and its drains: nothing is left behind, and the smoke can judge the machine.
+    nlohmann::json summary;
+    std::string run_error;
+    try {
+      summary = bench::run_scenario(text, "rig", false, domain, extra);
+    } catch (const std::exception& error) {
+      run_error = error.what();
+    }
     emulator.send_signal(SIGINT);
     int status = 0;
     waitpid(emulator.pid(), &status, 0);
@@ -120,6 +128,18 @@ int main(int argc, char** argv) {
     if (!report_in)
       throw std::runtime_error("the emulator wrote no report (" + emulator.describe_exit() + ")");
     const nlohmann::json report = nlohmann::json::parse(report_in);
+    if (!run_error.empty()) {
+      const double tick_p99_us = report["tick_lateness"]["p99_us"].get<double>();
+      if (smoke && tick_p99_us > kBusyTickP99Us) {
+        std::fprintf(stderr,
+                     "maglev-bench-rig: machine too busy for the loop (emulator ticks p99 %.0f us "
+                     "late, over %.0f us): the failed run is not judged: %s\n",
+                     tick_p99_us, kBusyTickP99Us, run_error.c_str());
+        std::filesystem::remove_all(dir);
+        return 0;
+      }
+      throw std::runtime_error(run_error);
+    }
 
     const auto& rig = summary["metrics"]["rig"].begin().value();
     const auto& parts = rig["command_latency_parts"];

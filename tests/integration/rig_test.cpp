@@ -238,7 +238,8 @@ TEST(Rig, TheSameControllerBinaryHoldsTheSimulatedAndTheEmulatedRig) {
   EXPECT_EQ(bridge["command_timeouts"], 0) << bridge.dump(2);  // a healthy run never trips it
   EXPECT_EQ(bridge["steps_without_record"], 0) << bridge.dump(2);
   // No loss detector came near tripping while the magnet levitated.
-  EXPECT_TRUE(bridge["lost_control"].is_null()) << bridge.dump(2);
+  EXPECT_TRUE(!bridge.contains("lost_control") || bridge["lost_control"].is_null())
+      << bridge.dump(2);
   const auto& detectors = bridge["loss_detectors"];
   std::cout << "the bridge's loss detectors:\n" << detectors.dump(2) << "\n";
   EXPECT_LT(detectors["field_band"]["peak_deviation_t"].get<double>(), 0.0075) << detectors;
@@ -324,10 +325,17 @@ std::optional<double> bridge_zeros_after_ms(const CommandResult& run) {
   return std::nullopt;
 }
 
+// The bridge declared a loss of control (loss_detectors.hpp, or the saturation).
+bool lost_control(const CommandResult& run) {
+  return (run.out + run.err).find("EVENT loss of control") != std::string::npos;
+}
+
+// Until the signal: not zeroed before it by a loss of control (on a starved machine the magnet
+// can be lost first, and then the bridge rightly zeroes it).
 bool levitated_until_the_signal(const Interrupted& r) {
   const auto& control = r.report["control"];
   return control["duration_s"].is_number() && control["duration_s"].get<double>() > 1.0 &&
-         control["end_reason"] == "zero command";
+         control["end_reason"] == "zero command" && !lost_control(r.run);
 }
 
 void expect_the_rig_got_zeros(const Interrupted& r) {
@@ -506,10 +514,6 @@ struct LossFigures {
 
 // On a machine too busy for real time a run can end otherwise (the rig's records late beyond
 // the stall timeout): then it tested nothing of the detector, and says so.
-bool lost_control(const CommandResult& run) {
-  return (run.out + run.err).find("EVENT loss of control") != std::string::npos;
-}
-
 LossFigures expect_loss_of_control(const TempDir& dir, const CommandResult& run,
                                    const nlohmann::json& report, const std::string& detector,
                                    const std::string& reason) {
