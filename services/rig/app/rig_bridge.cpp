@@ -185,8 +185,7 @@ void RigBridge::lose_control_locked(rig::LossDetector detector, std::int64_t ste
                                     nlohmann::json details) {
   const double t_s = static_cast<double>(time_ns) * 1e-9;
   lost_control_ = fmt::format(
-      "loss of control at t = {:.3f} s (step {}; detector {}): {}: zero duties sent, the magnet "
-      "is not levitated",
+      "loss of control at t = {:.3f} s (step {}; detector {}): {}: zero duties sent to the rig",
       t_s, step, rig::detector_name(detector), what);
   details["detector"] = rig::detector_name(detector);
   details["time_s"] = t_s;
@@ -205,7 +204,7 @@ bool RigBridge::check_field_locked(const FieldReadings& readings,
       rig::LossDetector::kFieldBand, step, point.time_ns,
       fmt::format("the field readings were {:.1f} mT (RMS over the sensors; peak {:.1f} mT) from "
                   "step 0's for {} records in a row, beyond field_band_t = {:.1f} mT for "
-                  "field_band_records = {}: the magnet is not where a levitated one can be",
+                  "field_band_records = {} (a levitated magnet stays within it)",
                   field_band_.last_deviation_t() * 1e3, field_band_.run_peak_deviation_t() * 1e3,
                   field_band_.run_records(), band.band_t * 1e3, band.records),
       {{"deviation_t", field_band_.last_deviation_t()},
@@ -539,8 +538,7 @@ void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command
           rig::LossDetector::kDeadline, step, stamp.sim_time_ns,
           fmt::format("{} commands in a row came later than latency_tolerance_s = {:.2f} ms after "
                       "their records (the last {:.2f} ms, the worst {:.2f} ms), "
-                      "deadline_miss_cycles = {}: the loop is not the one the controller was "
-                      "designed for",
+                      "deadline_miss_cycles = {} (the controller was designed for less)",
                       deadline_.run_cycles(), static_cast<double>(options.tolerance_ns) * 1e-6,
                       static_cast<double>(now - record.arrival_ns) * 1e-6,
                       static_cast<double>(deadline_.run_worst_latency_ns()) * 1e-6, options.cycles),
@@ -562,7 +560,8 @@ void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command
         lose_control_locked(
             rig::LossDetector::kSaturation, step, stamp.sim_time_ns,
             fmt::format("the controller held a coil at ±{} (the duty limit) for {:.0f} ms, beyond "
-                        "saturation_timeout_s = {:.3f} s",
+                        "saturation_timeout_s = {:.3f} s (a levitated magnet needs a fraction of "
+                        "full duty)",
                         setup_.config.duty_limit, saturated_ms,
                         static_cast<double>(setup_.config.saturation_timeout_ns) * 1e-9),
             {{"saturated_ms", saturated_ms},

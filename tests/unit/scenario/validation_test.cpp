@@ -327,6 +327,15 @@ TEST(Validation, RigBridge) {
       HasSubstr("rig_bridge.saturation_timeout_s"));
   EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" saturation_timeout_s: 100)txt")),
               HasSubstr("rig_bridge.saturation_timeout_s: expected 0 (off) .. 60 s"));
+  // The loss-of-control detectors (0 turns the band and the tolerance off; counts from 1).
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" field_band_t: -0.001)txt")),
+              HasSubstr("rig_bridge.field_band_t: expected a value >= 0"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" field_band_records: 0)txt")),
+              HasSubstr("rig_bridge.field_band_records"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" latency_tolerance_s: 2)txt")),
+              HasSubstr("rig_bridge.latency_tolerance_s: expected 0 (off) up to 1 s"));
+  EXPECT_THAT(error_of(rig(real_time, R"txt(device: "/dev/ttyACM0" deadline_miss_cycles: 0)txt")),
+              HasSubstr("rig_bridge.deadline_miss_cycles"));
 }
 
 TEST(Plan, ARemappedRigAndItsControllerArePlannedWithoutTheirModels) {
