@@ -331,11 +331,17 @@ bool lost_control(const CommandResult& run) {
 }
 
 // Until the signal: not zeroed before it by a loss of control (on a starved machine the magnet
-// can be lost first, and then the bridge rightly zeroes it).
+// can be lost first, and then the bridge rightly zeroes it). A loss after the command timeout's
+// zeros is the magnet falling once the signal stopped its controller: that one counts as held.
 bool levitated_until_the_signal(const Interrupted& r) {
   const auto& control = r.report["control"];
+  const std::string output = r.run.out + r.run.err;
+  const auto loss = output.find("EVENT loss of control");
+  const auto timeout = output.find("EVENT command timeout");
+  const bool lost_first =
+      loss != std::string::npos && (timeout == std::string::npos || loss < timeout);
   return control["duration_s"].is_number() && control["duration_s"].get<double>() > 1.0 &&
-         control["end_reason"] == "zero command" && !lost_control(r.run);
+         control["end_reason"] == "zero command" && !lost_first;
 }
 
 void expect_the_rig_got_zeros(const Interrupted& r) {
