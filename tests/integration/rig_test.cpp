@@ -125,6 +125,18 @@ std::filesystem::path emulated_scenario(const TempDir& dir, const std::string& l
                                      {"design_file", "\"" + design.string() + "\""}}));
 }
 
+// The rig scenario with the given design and the bridge's settings replaced.
+std::filesystem::path emulated_variant(
+    const TempDir& dir, const std::string& link, const std::filesystem::path& design,
+    double duration_s, std::vector<std::pair<std::string, std::string>> bridge_settings) {
+  bridge_settings.insert(bridge_settings.begin(), {{"duration_s", std::to_string(duration_s)},
+                                                   {"device", "\"" + link + "\""},
+                                                   {"design_file", "\"" + design.string() + "\""}});
+  return dir.write(
+      "rig.pbtxt",
+      scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated.pbtxt", bridge_settings));
+}
+
 // The emulator's own tick lateness: beyond 1 ms p99 the machine is too busy for a real-time
 // verdict on control quality (bench/rig/rig_bench.cpp, kBusyTickP99Us).
 constexpr double kBusyTickP99Us = 1000.0;
@@ -255,11 +267,15 @@ struct Interrupted {
   std::filesystem::path recording;
 };
 
-Interrupted interrupt_controller(const TempDir& dir, int signal_number, int domain) {
+// With `resume_after_s`, a stopped controller is continued (SIGCONT) that long after the
+// signal instead of killed; `bridge_settings` replace the scenario's.
+Interrupted interrupt_controller(
+    const TempDir& dir, int signal_number, int domain, std::optional<double> resume_after_s = {},
+    const std::vector<std::pair<std::string, std::string>>& bridge_settings = {}) {
   const auto design = dir.path("rig.design.json");
   designed_simulation(dir, design);
   Emulator emulator(dir);
-  const auto rig = emulated_scenario(dir, emulator.link(), design, 8.0);
+  const auto rig = emulated_variant(dir, emulator.link(), design, 8.0, bridge_settings);
   Interrupted out;
   out.recording = dir.path("rig.mcap");
   double signalled_at = -1;
@@ -292,6 +308,11 @@ Interrupted interrupt_controller(const TempDir& dir, int signal_number, int doma
     if (signalled_at < 0 && elapsed > 2.0) {
       for (const int pid : pids) kill(pid, signal_number);
       signalled_at = elapsed;
+    } else if (signalled_at >= 0 && !killed && resume_after_s &&
+               elapsed > signalled_at + *resume_after_s) {
+      for (const int pid : pids) kill(pid, SIGCONT);
+      killed = true;
+      std::cout << "controller continued at " << elapsed << " s\n";
     } else if (signalled_at >= 0 && !killed && elapsed > signalled_at + 0.5) {
       for (const int pid : pids) kill(pid, SIGKILL);
       killed = true;
@@ -449,18 +470,6 @@ std::filesystem::path wrong_design(const TempDir& dir) {
   return file;
 }
 
-// The rig scenario with the given design and the bridge's settings replaced.
-std::filesystem::path emulated_variant(
-    const TempDir& dir, const std::string& link, const std::filesystem::path& design,
-    double duration_s, std::vector<std::pair<std::string, std::string>> bridge_settings) {
-  bridge_settings.insert(bridge_settings.begin(), {{"duration_s", std::to_string(duration_s)},
-                                                   {"device", "\"" + link + "\""},
-                                                   {"design_file", "\"" + design.string() + "\""}});
-  return dir.write(
-      "rig.pbtxt",
-      scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated.pbtxt", bridge_settings));
-}
-
 // Issue 12, row 14: a controller that cannot hold the magnet (here: its LQR gain negated, so it
 // drives the magnet away and saturates) is a loss of control. The bridge zeroes the duties
 // and ends the run FAILED with the reason and the time — never a "complete" run that dropped
@@ -601,6 +610,35 @@ TEST(Rig, CommandsLaterThanTheLatencyToleranceAreALossOfControlZeroedAndFailed) 
   EXPECT_LT(warned, output.find("EVENT loss of control")) << output;  // warned first
   EXPECT_GT(figures.at_s, 0.045);  // the 50th command (step 245) at the earliest
   EXPECT_LT(figures.at_s, 1.0);
+}
+
+// Issue 12: an injected stall. The controller is stopped for ≈ 0.2 s (by hand, so that only the
+// bridge sees it) and continued: the command timeout zeroes the coils after 20 ms, and when the
+// controller catches up, every command of the backlog comes 0.2 s … 0 s late — the 50th in a
+// row ends the run for deadline misses. The field band and the saturation are off: the magnet
+// falls during the stall, and this is about the deadlines.
+TEST(Rig, AControllerThatStallsAndCatchesUpMissesItsDeadlinesAndTheRunFails) {
+  TempDir dir;
+  const auto r = interrupt_controller(dir, SIGSTOP, test_domain(73), 0.2,
+                                      {{"saturation_timeout_s", "0"}, {"field_band_t", "0"}});
+  const std::string output = r.run.out + r.run.err;
+  if (!lost_control(r.run) && too_busy(r.report)) GTEST_SKIP() << busy_message(r.report);
+  EXPECT_EQ(r.run.exit_code, 1) << output;
+  const auto timeout = output.find("EVENT command timeout");
+  const auto loss = output.find("EVENT loss of control");
+  EXPECT_NE(timeout, std::string::npos) << output;
+  ASSERT_NE(loss, std::string::npos) << output;
+  EXPECT_LT(timeout, loss) << output;  // the zeros of the timeout first, then the loss
+  EXPECT_NE(output.find("; detector deadline): 50 commands in a row came later than", loss),
+            std::string::npos)
+      << output;
+  const auto zeros_ms = number_after(r.run, "zero duties on the line ");
+  ASSERT_TRUE(zeros_ms.has_value()) << output;
+  std::cout << output.substr(loss, output.find('\n', loss) - loss) << "\n";
+  std::cout << "deadline after a stall: zeros on the line " << *zeros_ms
+            << " ms after the loss was declared\n";
+  EXPECT_LT(*zeros_ms, kTimeoutMs + kSlackMs) << output;
+  EXPECT_EQ(r.report["watchdog_trips"], 0) << r.report.dump(2);
 }
 
 // A second rig in a lab runs on its own topics: the scenario remaps the bridge and the
