@@ -519,7 +519,9 @@ void RigBridge::on_command(const runtime::Stamp& stamp, const PwmDuties& command
     const auto step = static_cast<std::int64_t>(stamp.step);
     const Arrival& record = arrivals_[stamp.step % arrivals_.size()];
     rig::DeadlineCheck::Verdict deadline;
-    if (record.step == step && gate_.started() && !gate_.ended())
+    // Only commands that would pass count (not those a latched safe state ignores).
+    const bool latched = gate_.safe_state() && gate_.options().latch_safe_state;
+    if (record.step == step && gate_.started() && !gate_.ended() && !latched)
       deadline = deadline_.on_command(now - record.arrival_ns, now);
     if (deadline.warn)
       spdlog::warn(
