@@ -47,7 +47,7 @@ class RecordingPlayer::Impl {
       const std::uint32_t id =
           hub_.add_channel({0, topic.topic, "cdr", topic.type_name, topic.schema_text, "omgidl"});
       channel_of_mcap[topic.channel_id] = id;
-      producers.insert(topic.producer);
+      if (!topic.producer.empty()) producers.insert(topic.producer);  // not the events channel
       nlohmann::json layout = nullptr;
       try {
         layout = layout_json(topic.schema_text, topic.type_name);
