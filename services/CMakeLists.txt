@@ -36,7 +36,7 @@ maglev_library(maglev_launcher ${CMAKE_CURRENT_SOURCE_DIR}/launcher
 
 # Executables (build/bin/).
 # The participant hosts: each runs any kind a rig registers with its name (plant, sensors, …).
-foreach(role plant sensors amplifier controller)
+foreach(role plant sensors amplifier controller group)
   maglev_executable(maglev-${role} ${CMAKE_CURRENT_SOURCE_DIR}/participant/app/${role}_main.cpp
     maglev_participant)
 endforeach()

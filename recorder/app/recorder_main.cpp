@@ -50,6 +50,8 @@ class RecorderTask final : public runtime::LockstepTask {
     dds_ = std::make_unique<runtime::DdsContext>(scenario::kRecorderName, settings.dds,
                                                  runtime::DiscoveryRole::kSuperClient);
     for (std::size_t t = 0; t < info_.topics.size(); ++t) topic_index_[info_.topics[t].topic] = t;
+    // Groups write as one DDS participant (process_layout.hpp).
+    const auto layout = participant::process_layout(plan, settings);
     if (settings.record->batched) {
       // Every producer hands over what it published, one message per half window.
       readers_.emplace_back(
@@ -57,13 +59,13 @@ class RecorderTask final : public runtime::LockstepTask {
           dds_->create_reader(runtime::sample_batch_topic(*dds_), runtime::kDataReaderProfile,
                               &batch_listener_, StatusMask::data_available()));
       for (const auto& participant : plan.participants)
-        if (!participant.outputs.empty()) producers_.insert(participant.name);
+        if (!participant.outputs.empty()) producers_.insert(layout.process_of(participant.name));
       expected_writers_.push_back("");  // the batches: counted by producer below
     } else {
       for (std::size_t t = 0; t < info_.topics.size(); ++t) {
         listeners_.push_back(std::make_unique<Listener>(*this, t));
         const auto& topic = info_.topics[t];
-        expected_writers_.push_back(plan.producer_of_topic.at(topic.topic));
+        expected_writers_.push_back(layout.process_of(plan.producer_of_topic.at(topic.topic)));
         readers_.emplace_back(
             topic.topic, dds_->create_reader(
                              dds_->topic(topic.topic, runtime::raw_type_support(topic.type_name)),

@@ -33,6 +33,7 @@ const std::map<std::string, int> kUsageExitCodes = {
     {"maglev-controller", 4},
     {"maglev-design", 2},
     {"maglev-fuzz-corpus", 4},
+    {"maglev-group", 4},
     {"maglev-live", 4},
     {"maglev-model", 2},
     {"maglev-plant", 4},

@@ -59,10 +59,11 @@ int main(int argc, char** argv) {
 
     clock::ClockOptions clock;
     clock.dds = settings.dds;
-    for (const auto& p : participant::effective_plan(loaded, settings).participants) {
-      clock.participants.push_back(p.name);
+    const auto plan = participant::effective_plan(loaded, settings);
+    for (const auto& p : plan.participants)
       if (p.kind == "rig_bridge") clock.rig_drives_steps = true;
-    }
+    // One status per process: a group reports for its members (process_layout.hpp).
+    clock.participants = participant::process_layout(plan, settings).processes();
     clock.base_step_ns = loaded.plan.base_step_ns;
     clock.final_step = loaded.plan.total_steps - 1;
     clock.window_steps = lockstep.window_steps;

@@ -17,6 +17,7 @@
 #include "maglev/core/quantile_histogram.hpp"
 #include "maglev/core/run_metrics.hpp"
 #include "maglev/runtime/dds_context.hpp"
+#include "maglev/runtime/group_host.hpp"
 #include "maglev/runtime/launcher_notices.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
@@ -476,12 +477,24 @@ class Clock final {
     std::map<std::string, std::uint64_t> digests;
     std::vector<std::pair<std::string, nlohmann::json>> partials;
     nlohmann::json participants = nlohmann::json::object();
-    for (const auto& [name, record] : table_) {
+    const auto add = [&](const std::string& name, std::uint64_t digest, std::uint64_t samples,
+                         nlohmann::json partial) {
       // Sinks (the recorder) publish nothing: the run digest is about what the run produced.
-      if (record.samples > 0) digests[name] = record.digest;
-      participants[name] = {{"digest", digest_hex(record.digest)}, {"samples", record.samples}};
-      if (!record.summary_json.empty())
-        partials.emplace_back(name, nlohmann::json::parse(record.summary_json));
+      if (samples > 0) digests[name] = digest;
+      participants[name] = {{"digest", digest_hex(digest)}, {"samples", samples}};
+      if (!partial.is_null()) partials.emplace_back(name, std::move(partial));
+    };
+    for (const auto& [name, record] : table_) {
+      auto partial = record.summary_json.empty() ? nlohmann::json()
+                                                 : nlohmann::json::parse(record.summary_json);
+      // A group's members are reported as if each had been a process of its own.
+      if (partial.is_object() && partial.contains(runtime::kGroupMembersKey)) {
+        for (const auto& [member, part] : partial[runtime::kGroupMembersKey].items())
+          add(member, part.at("digest").get<std::uint64_t>(),
+              part.at("samples").get<std::uint64_t>(), part.at("summary"));
+        continue;
+      }
+      add(name, record.digest, record.samples, std::move(partial));
     }
     publish_grant_locked(options_.final_step, true, false, "");
     lock.unlock();

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "maglev/deployment/dds_settings.hpp"
+#include "maglev/participant/participant_main.hpp"
 #include "maglev/runtime/cli.hpp"
 
 namespace maglev::launcher {
@@ -46,8 +47,9 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
                             const participant::RunSettings& settings,
                             const LaunchRequest& request) {
   const auto plan = participant::effective_plan(loaded, settings);
+  const auto layout = participant::process_layout(plan, settings);
   LaunchPlan launch;
-  for (const auto& p : plan.participants) launch.all_participants.push_back(p.name);
+  launch.all_participants = layout.processes();
   const auto known = [&](const std::string& name) {
     return name == kClockName || name == kDiscoveryServerName ||
            std::find(launch.all_participants.begin(), launch.all_participants.end(), name) !=
@@ -63,7 +65,8 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
       if (!known(name))
         throw runtime::UsageError("--here: no process '" + name +
                                   "' in this run (it has: " + names_list() + ")");
-  for (const auto& name : request.skip) plan.participant(name);  // must exist
+  for (const auto& name : request.skip)
+    if (!layout.group(name)) plan.participant(name);  // must exist
   const auto runs_here = [&](const std::string& name) {
     return !request.here || request.here->count(name) > 0;
   };
@@ -74,6 +77,9 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
   if (!settings.log_level.empty()) common.insert(common.end(), {"--log-level", settings.log_level});
   // Every process must know the run is recorded: the writers wait for the recorder's readers.
   if (request.record) common.insert(common.end(), {"--record", *request.record});
+  // And where each participant runs: the groups, as this launch resolved them.
+  const auto groups = participant::group_arguments(settings.groups);
+  common.insert(common.end(), groups.begin(), groups.end());
 
   if (runs_here(kClockName)) {
     Command clock{kClockName, {(request.bin_dir / "maglev-clock").string()}};
@@ -82,11 +88,13 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
       clock.argv.insert(clock.argv.end(), {"--ready-timeout", *request.ready_timeout});
     launch.clock = std::move(clock);
   }
-  for (const auto& p : plan.participants) {
-    if (!runs_here(p.name) || request.skip.count(p.name) > 0) continue;
-    Command command{p.name, {(request.bin_dir / p.executable).string()}};
+  for (const auto& name : layout.processes()) {
+    if (!runs_here(name) || request.skip.count(name) > 0) continue;
+    const std::string executable = layout.group(name) ? std::string(participant::kGroupProgram)
+                                                      : plan.participant(name).executable;
+    Command command{name, {(request.bin_dir / executable).string()}};
     command.argv.insert(command.argv.end(), common.begin(), common.end());
-    command.argv.insert(command.argv.end(), {"--participant", p.name});
+    command.argv.insert(command.argv.end(), {"--participant", name});
     launch.participants.push_back(std::move(command));
   }
 

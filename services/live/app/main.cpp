@@ -163,7 +163,11 @@ int serve(const LiveOptions& args) {
     live::LiveRunOptions options;
     options.dds = settings.dds;
     options.scenario_name = loaded.scenario.name();
-    for (const auto& p : plan.participants) options.participants.push_back(p.name);
+    const auto layout = participant::process_layout(plan, settings);
+    options.participants = layout.processes();
+    for (const auto& p : plan.participants)
+      if (layout.process_of(p.name) != p.name)
+        options.producer_process[p.name] = layout.process_of(p.name);
     options.topics = info.topics;
     options.total_steps = plan.total_steps;
     options.base_step_ns = plan.base_step_ns;

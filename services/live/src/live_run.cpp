@@ -72,7 +72,10 @@ class LiveRun::Impl {
       const std::uint32_t id =
           hub_.add_channel({0, topic.topic, "cdr", topic.type_name, schema, "omgidl"});
       channel_of_topic_[topic.topic] = id;
-      producer_topics_[topic.producer].push_back(topic.topic);
+      const auto process = options_.producer_process.find(topic.producer);
+      producer_topics_[process == options_.producer_process.end() ? topic.producer
+                                                                  : process->second]
+          .push_back(topic.topic);
       topics.push_back({{"topic", topic.topic},
                         {"type", topic.type_name},
                         {"producer", topic.producer},

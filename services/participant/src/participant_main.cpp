@@ -7,6 +7,7 @@
 #include "maglev/participant/guarded_main.hpp"
 #include "maglev/participant/run_settings.hpp"
 #include "maglev/registry/registry.hpp"
+#include "maglev/runtime/group_host.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
 #include "maglev/scenario/component_factory.hpp"
@@ -25,6 +26,48 @@ void add_participant_options(CLI::App& app, ParticipantOptions& options, bool re
   add_run_options(app, options.run);
 }
 
+namespace {
+
+int run_group(const scenario::LoadedScenario& loaded, const RunSettings& settings,
+              const scenario::ScenarioPlan& plan, const ProcessLayout& layout,
+              const ProcessGroup& group) {
+  const auto lockstep = scenario::effective_lockstep(loaded.scenario);
+  runtime::GroupHostOptions host;
+  host.name = group.name;
+  host.dds = settings.dds;
+  host.window_steps = lockstep.window_steps;
+  host.ready_timeout_s = lockstep.ready_timeout_s;
+  host.stall_timeout_s = lockstep.stall_timeout_s;
+  host.liveliness_timeout_s = lockstep.liveliness_timeout_s;
+  host.record_batches = settings.record && settings.record->batched;
+  host.live_batches = settings.live_feed;
+  host.real_time = lockstep.real_time;
+  // Members step in the plan's feedthrough order, as in the fused runner.
+  std::vector<std::unique_ptr<Component>> components;
+  for (const std::size_t index : plan.feedthrough_order) {
+    const auto& me = plan.participants[index];
+    if (layout.process_of(me.name) != group.name) continue;
+    components.push_back(scenario::make_component(loaded, me.name, scenario::Hosting::kOwnProcess));
+    runtime::GroupMember member;
+    member.name = me.name;
+    member.component = components.back().get();
+    member.engine = scenario::step_engine_config(plan, me);
+    member.engine.skip_missing_steps = lockstep.real_time;
+    for (const auto& output : me.outputs)
+      member.outside_readers.push_back(layout.outside_readers(output.topic, group.name));
+    for (const auto& input : me.inputs)
+      if (const auto writer = layout.writer_of(input.topic); writer != group.name)
+        host.outside_producers[input.topic] = writer;
+    host.members.push_back(std::move(member));
+  }
+  spdlog::debug("{} (a group of {}) on domain {}, run {}", group.name, host.members.size(),
+                settings.dds.domain_id, settings.dds.run_id);
+  runtime::GroupHost process(std::move(host));
+  return process.run();
+}
+
+}  // namespace
+
 int run_participant(const ParticipantOptions& options, std::string_view program) {
   runtime::setup_logging(options.run.log_level.value_or(""));
   runtime::install_stop_signals();
@@ -32,6 +75,21 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
   const std::string& name = options.participant;
   const RunSettings settings = run_settings(options.run, loaded);
   const auto plan = effective_plan(loaded, settings);
+  const auto layout = process_layout(plan, settings);
+  if (const ProcessGroup* group = layout.group(name)) {
+    if (program != kGroupProgram)
+      throw runtime::UsageError("'" + name + "' is a group of participants, which " +
+                                std::string(kGroupProgram) + " runs");
+    return run_group(loaded, settings, plan, layout, *group);
+  }
+  if (program == kGroupProgram)
+    throw runtime::UsageError("'" + name + "' is not a group of this run (" +
+                              (layout.groups().empty() ? std::string("it has none: see --group")
+                                                       : "see maglev-run --print-commands") +
+                              ")");
+  if (layout.process_of(name) != name)
+    throw runtime::UsageError("participant '" + name + "' runs in group '" +
+                              layout.process_of(name) + "' (maglev-group)");
   const auto& me = plan.participant(name);
   // Every kind a rig registered with this executable (services/registry).
   if (me.executable != program)
@@ -45,13 +103,9 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
   host.dds = settings.dds;
   host.engine = scenario::step_engine_config(plan, me);
   for (const auto& input : me.inputs)
-    host.expected_writers.push_back(plan.producer_of_topic.at(input.topic));
-  for (const auto& output : me.outputs) {
-    const auto consumers = plan.consumers_of_topic.find(output.topic);
-    host.expected_readers.push_back(consumers == plan.consumers_of_topic.end()
-                                        ? std::vector<std::string>{}
-                                        : consumers->second);
-  }
+    host.expected_writers.push_back(layout.writer_of(input.topic));
+  for (const auto& output : me.outputs)
+    host.expected_readers.push_back(layout.outside_readers(output.topic, name));
   host.window_steps = lockstep.window_steps;
   host.ready_timeout_s = lockstep.ready_timeout_s;
   host.stall_timeout_s = lockstep.stall_timeout_s;
@@ -69,6 +123,10 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
 }
 
 std::string participant_description(std::string_view program) {
+  if (program == kGroupProgram)
+    return "Hosts a group of a scenario's participants (maglev-run --group) in one process: they "
+           "step together with no DDS between them, and talk DDS to the others as one "
+           "participant named after the group.";
   std::vector<std::string> kinds;
   for (const auto& kind : registry::registry().kinds())
     if (kind.executable == program) kinds.push_back(kind.name);

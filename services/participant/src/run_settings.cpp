@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "maglev/runtime/process.hpp"
+#include "maglev/scenario/diagnostics.hpp"
 
 namespace maglev::participant {
 
@@ -62,6 +63,41 @@ void apply_deployment(const scenario::LoadedScenario& loaded, RunSettings& setti
     const std::filesystem::path dir = block.security_dir();
     dds.security_dir = dir.is_absolute() ? dir : loaded.path.parent_path() / dir;
   }
+}
+
+// The scenario's groups, or the command line's instead; checked against the plan.
+std::vector<ProcessGroup> resolve_groups(const RunOptions& options,
+                                         const scenario::LoadedScenario& loaded,
+                                         const deployment::DdsSettings& dds) {
+  std::vector<ProcessGroup> groups;
+  if (!options.groups.empty()) {
+    for (const auto& text : options.groups) groups.push_back(parse_group(text));
+    try {
+      groups = check_groups(loaded.plan, std::move(groups));
+    } catch (const std::exception& error) {
+      throw runtime::UsageError(std::string("--group: ") + error.what());
+    }
+  } else {
+    const auto& block = loaded.scenario.deployment().group();
+    for (const auto& group : block) {
+      ProcessGroup parsed{group.name(), {group.participant().begin(), group.participant().end()}};
+      if (parsed.name.empty()) parsed.name = default_group_name(parsed.members);
+      groups.push_back(std::move(parsed));
+    }
+    try {
+      groups = check_groups(loaded.plan, std::move(groups));
+    } catch (const std::exception& error) {
+      const auto at = loaded.locations.find("deployment.group");
+      throw scenario::ScenarioError(scenario::Diagnostic{loaded.file_label, at.line, at.column,
+                                                         "deployment.group", error.what()});
+    }
+  }
+  // DDS-Security grants each participant its own identity and topics; a group has neither.
+  if (!groups.empty() && !dds.security_dir.empty())
+    throw runtime::UsageError(
+        "groups run without DDS-Security: each secured participant holds "
+        "its own certificate and permissions");
+  return groups;
 }
 
 // The run options under a heading of their own in the usage, after the program's own.
@@ -131,6 +167,12 @@ void add_run_options(CLI::App& app, RunOptions& options) {
   // the run is not recorded.
   runtime::add_flag(app, "--live-feed", options.live_feed,
                     "hand sample batches to a live viewer (maglev-run --live gives it)");
+  app.add_option("--group", options.groups,
+                 "run these participants in one process (maglev-group), with no DDS between "
+                 "them; repeatable, replaces the scenario's deployment.group")
+      ->type_name("[NAME=]A,B,...")
+      ->allow_extra_args(false)
+      ->check(runtime::check_with([](const std::string& text) { parse_group(text); }));
   in_run_group(app, first);
 }
 
@@ -175,6 +217,7 @@ RunSettings run_settings(const RunOptions& options, const scenario::LoadedScenar
   if (!options.discovery_servers.empty())
     settings.servers_to_start = settings.dds.discovery_servers;
 
+  settings.groups = resolve_groups(options, loaded, settings.dds);
   settings.log_level = options.log_level.value_or("");
   settings.live_feed = options.live_feed;
   if (scenario.has_record() || options.record) {
@@ -224,6 +267,21 @@ scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,
                                       const RunSettings& settings) {
   return settings.record ? scenario::with_recorder(loaded.plan, settings.record->batched)
                          : loaded.plan;
+}
+
+ProcessLayout process_layout(const scenario::ScenarioPlan& plan, const RunSettings& settings) {
+  return ProcessLayout(plan, settings.groups);
+}
+
+std::vector<std::string> group_arguments(const std::vector<ProcessGroup>& groups) {
+  std::vector<std::string> args;
+  for (const auto& group : groups) {
+    std::string text = group.name + "=";
+    for (std::size_t i = 0; i < group.members.size(); ++i)
+      text += (i == 0 ? "" : ",") + group.members[i];
+    args.insert(args.end(), {"--group", text});
+  }
+  return args;
 }
 
 }  // namespace maglev::participant

@@ -257,14 +257,12 @@ int bridge(const BridgeOptions& args) {
   setup.base_step_ns = plan.base_step_ns;
   setup.period_steps = me.period_steps;
   setup.final_step = plan.total_steps - 1;
-  for (const auto& output : me.outputs) {
-    const auto consumers = plan.consumers_of_topic.find(output.topic);
-    setup.expected_readers.push_back(consumers == plan.consumers_of_topic.end()
-                                         ? std::vector<std::string>{}
-                                         : consumers->second);
-  }
+  // Whose endpoints must match: processes, as the run groups participants.
+  const auto layout = participant::process_layout(plan, settings);
+  for (const auto& output : me.outputs)
+    setup.expected_readers.push_back(layout.outside_readers(output.topic, name));
   for (const auto& input : me.inputs)
-    setup.expected_writers.push_back(plan.producer_of_topic.at(input.topic));
+    setup.expected_writers.push_back(layout.writer_of(input.topic));
   // The plan's ports of this participant are RigBridgePorts' as the scenario bound them.
   PortList scratch;
   const auto ports = rig::RigBridgePorts::declare_ports(scratch);

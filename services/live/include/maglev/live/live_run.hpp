@@ -12,6 +12,7 @@
 // that sends no batches (a run started without --live or --record) is read topic by topic.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -39,8 +40,10 @@ enum class Feed {
 struct LiveRunOptions {
   deployment::DdsSettings dds;
   std::string scenario_name;
-  std::vector<std::string> participants;     // every participant of the run's plan
+  std::vector<std::string> participants;     // every process of the run (a group is one)
   std::vector<recording::TopicInfo> topics;  // its data topics, with types and producers
+  // A producer in a group: its group, whose batches carry its samples (process_layout.hpp).
+  std::map<std::string, std::string> producer_process;
   std::int64_t total_steps = 0;
   std::int64_t base_step_ns = 0;
   Feed feed = Feed::kAuto;

@@ -22,6 +22,9 @@ struct ParticipantOptions {
 void add_participant_options(CLI::App& app, ParticipantOptions& options, bool required = true);
 
 // What a participant process's exit code says (the footer of its usage).
+// The executable that hosts a group of participants (process_layout.hpp).
+inline constexpr std::string_view kGroupProgram = "maglev-group";
+
 inline constexpr const char* kParticipantExitCodes =
     "Exit codes: 0 run complete, 1 failed, 2 aborted (another participant failed), 3 timeout,\n"
     "4 bad usage or scenario (nothing started), 130 interrupted.";

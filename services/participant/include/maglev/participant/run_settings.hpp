@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "maglev/deployment/dds_settings.hpp"
+#include "maglev/participant/process_layout.hpp"
 #include "maglev/runtime/cli.hpp"
 #include "maglev/scenario/scenario.hpp"
 
@@ -34,6 +35,8 @@ struct RunSettings {
   // The discovery servers maglev-run starts where they are local (the scenario's with
   // `start: true`, or those of --discovery-server).
   std::vector<deployment::DiscoveryServerSettings> servers_to_start;
+  // Participants sharing a process: the scenario's deployment.group, or every --group.
+  std::vector<ProcessGroup> groups;
 };
 
 // The run settings' options as given on a command line (add_dds_options, add_run_options),
@@ -52,12 +55,13 @@ struct RunOptions {
   std::optional<std::string> log_level;
   std::optional<std::string> record;
   bool live_feed = false;
+  std::vector<std::string> groups;  // --group [NAME=]A,B,...
 };
 
 // Where the DDS traffic goes: --domain, --run-id, --session, --qos, --transport, --interface,
 // --discovery-server, --peer, --udp-only, --security; and --log-level.
 void add_dds_options(CLI::App& app, RunOptions& options);
-// Those and what a run's every process is told: --record FILE, --live-feed.
+// Those and what a run's every process is told: --record FILE, --live-feed, --group.
 void add_run_options(CLI::App& app, RunOptions& options);
 
 // `defaults` with the command line's DDS options applied, checked on this host (interfaces
@@ -73,5 +77,11 @@ std::vector<std::string> dds_arguments(const deployment::DdsSettings& settings);
 // The scenario's plan as this run executes it: with the recorder when the run is recorded.
 scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,
                                       const RunSettings& settings);
+
+// Which process hosts each participant of `plan` (effective_plan) in this run.
+ProcessLayout process_layout(const scenario::ScenarioPlan& plan, const RunSettings& settings);
+
+// The options that give another process of the same launch these groups.
+std::vector<std::string> group_arguments(const std::vector<ProcessGroup>& groups);
 
 }  // namespace maglev::participant
