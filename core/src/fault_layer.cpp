@@ -83,62 +83,56 @@ void FaultLayer::set_coil_conditions(std::uint64_t step) {
   }
 }
 
-void FaultLayer::for_channels(
-    const ActiveFault& active, Signal& value,
-    const std::function<void(std::span<double>, std::uint32_t&)>& edit) const {
-  const ReadingChannels& readings = *active.readings;
+void FaultLayer::for_channels(const ReadingChannels& readings, std::optional<std::size_t> channel,
+                              Signal& value, const ChannelEdit& edit) {
   const std::size_t count = readings.count(value);
   for (std::size_t c = 0; c < count; ++c)
-    if (!active.fault.channel || *active.fault.channel == c) readings.edit(value, c, edit);
+    if (!channel || *channel == c) readings.edit(value, c, edit);
+}
+
+void FaultLayer::hold_channels(const ActiveFault& active, const Signal* held, Signal& value,
+                               std::uint32_t flags) {
+  const ReadingChannels& readings = *active.readings;
+  Signal source = held != nullptr ? *held : Signal{};
+  const std::size_t held_count = held != nullptr ? readings.count(source) : 0;
+  const std::size_t count = readings.count(value);
+  for (std::size_t c = 0; c < count; ++c) {
+    if (active.fault.channel && *active.fault.channel != c) continue;
+    readings.edit(value, c, [&](std::span<double> values, std::uint32_t& status) {
+      if (c < held_count)
+        readings.edit(source, c, [&](std::span<double> from, std::uint32_t&) {
+          std::copy(from.begin(), from.end(), values.begin());
+        });
+      status |= flags;
+    });
+  }
 }
 
 void FaultLayer::apply(ActiveFault& active, Signal& value, OutputState& state) {
   const ScheduledFault& fault = active.fault;
   switch (fault.kind) {
-    case FaultKind::kSensorStuck: {
+    case FaultKind::kSensorStuck:
       // Held: the channel's values of the reading at the fault's first point; its flags stay
       // what the sensor reports (a stuck sensor does not say so).
       if (!std::exchange(active.begun, true)) active.held = value;
-      std::vector<std::vector<double>> held_values;
-      Signal held = active.held;
-      for_channels(active, held, [&](std::span<double> values, std::uint32_t&) {
-        held_values.emplace_back(values.begin(), values.end());
-      });
-      std::size_t next = 0;
-      for_channels(active, value, [&](std::span<double> values, std::uint32_t&) {
-        if (next < held_values.size())
-          std::copy(held_values[next].begin(), held_values[next].end(), values.begin());
-        ++next;
-      });
+      hold_channels(active, &active.held, value, 0);
       return;
-    }
-    case FaultKind::kSensorDropout: {
+    case FaultKind::kSensorDropout:
       // What a real dropout gives: the last value published, flagged.
-      std::vector<std::vector<double>> last;
-      if (state.published) {
-        Signal previous = state.last_published;
-        for_channels(active, previous, [&](std::span<double> values, std::uint32_t&) {
-          last.emplace_back(values.begin(), values.end());
-        });
-      }
-      std::size_t next = 0;
-      const std::uint32_t flag = active.readings->dropout_flag;
-      for_channels(active, value, [&](std::span<double> values, std::uint32_t& status) {
-        if (next < last.size()) std::copy(last[next].begin(), last[next].end(), values.begin());
-        status |= flag;
-        ++next;
-      });
+      hold_channels(active, state.published ? &state.last_published : nullptr, value,
+                    active.readings->dropout_flag);
       return;
-    }
     case FaultKind::kSensorBias:
-      for_channels(active, value, [&](std::span<double> values, std::uint32_t&) {
-        for (double& v : values) v += fault.value;
-      });
+      for_channels(*active.readings, fault.channel, value,
+                   [&](std::span<double> values, std::uint32_t&) {
+                     for (double& v : values) v += fault.value;
+                   });
       return;
     case FaultKind::kSensorNoise:
-      for_channels(active, value, [&](std::span<double> values, std::uint32_t&) {
-        for (double& v : values) v += fault.value * active.random.normal();
-      });
+      for_channels(*active.readings, fault.channel, value,
+                   [&](std::span<double> values, std::uint32_t&) {
+                     for (double& v : values) v += fault.value * active.random.normal();
+                   });
       return;
     case FaultKind::kTopicDelay: {
       // history holds this point's value last; the one `samples` points back, or the oldest.
@@ -151,9 +145,8 @@ void FaultLayer::apply(ActiveFault& active, Signal& value, OutputState& state) {
       value = state.last_published;
       if (active.readings != nullptr) {
         const std::uint32_t flag = active.readings->dropout_flag;
-        const std::size_t count = active.readings->count(value);
-        for (std::size_t c = 0; c < count; ++c)
-          active.readings->edit(value, c, [&](std::span<double>, std::uint32_t& s) { s |= flag; });
+        for_channels(*active.readings, std::nullopt, value,
+                     [&](std::span<double>, std::uint32_t& status) { status |= flag; });
       }
       return;
     default:

@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -66,9 +67,14 @@ class FaultLayer final : public Component {
 
   void set_coil_conditions(std::uint64_t step);
   void apply(ActiveFault& active, Signal& value, OutputState& state);
-  // Calls edit on the fault's channel(s) of `value`.
-  void for_channels(const ActiveFault& active, Signal& value,
-                    const std::function<void(std::span<double>, std::uint32_t&)>& edit) const;
+  using ChannelEdit = std::function<void(std::span<double>, std::uint32_t&)>;
+  // Calls edit on channel `channel` of `value`, or on every channel when there is none.
+  static void for_channels(const ReadingChannels& readings, std::optional<std::size_t> channel,
+                           Signal& value, const ChannelEdit& edit);
+  // The fault's channel(s) of `value` take `held`'s values (none: they keep their own), and
+  // `flags` in their status.
+  static void hold_channels(const ActiveFault& active, const Signal* held, Signal& value,
+                            std::uint32_t flags);
 
   std::unique_ptr<Component> inner_;
   FaultHooks hooks_;
