@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -86,14 +87,16 @@ void write_fitted_scenario(scenario::Scenario scenario, const std::string& from,
                            const plant::BogieFit& fit, const std::string& recording,
                            const std::string& out) {
   auto& parameters = *bogie_plant_of(scenario, from)->mutable_bogie_plant()->mutable_parameters();
-  for (const auto& p : fit.parameters) {
-    if (p.name == "k1") parameters.mutable_pole()->set_k1(p.value);
-    if (p.name == "k2") parameters.mutable_pole()->set_k2(p.value);
-    if (p.name == "c") parameters.set_damping_z_n_s_m(p.value);
-    if (p.name == "c_alpha") parameters.set_damping_alpha_n_m_s(p.value);
-    if (p.name == "c_beta") parameters.set_damping_beta_n_m_s(p.value);
-    if (p.name == "mass") parameters.set_mass_kg(p.value);
-  }
+  // Each of plant::bogie_fit_parameter_names() as the scenario writes it.
+  using Parameters = scenario::BogieParameters;
+  static const std::map<std::string, std::function<void(Parameters&, double)>> setters = {
+      {"k1", [](Parameters& p, double v) { p.mutable_pole()->set_k1(v); }},
+      {"k2", [](Parameters& p, double v) { p.mutable_pole()->set_k2(v); }},
+      {"c", [](Parameters& p, double v) { p.set_damping_z_n_s_m(v); }},
+      {"c_alpha", [](Parameters& p, double v) { p.set_damping_alpha_n_m_s(v); }},
+      {"c_beta", [](Parameters& p, double v) { p.set_damping_beta_n_m_s(v); }},
+      {"mass", [](Parameters& p, double v) { p.set_mass_kg(v); }}};
+  for (const auto& p : fit.parameters) setters.at(p.name)(parameters, p.value);
   std::string text;
   google::protobuf::TextFormat::PrintToString(scenario, &text);
   std::ofstream file(out);
@@ -141,8 +144,10 @@ int run(int argc, char** argv) {
       "Eq. 2), damping and mass from its gap readings.",
       "maglev-calibrate");
   app.add_option("RECORDING", args.recording, "the recorded run (MCAP)")->required();
-  app.add_option("--fit", args.fit,
-                 "parameters to fit, comma-separated: k1, k2, c, c_alpha, c_beta, mass")
+  std::string known;
+  for (const auto& name : plant::bogie_fit_parameter_names())
+    known += (known.empty() ? "" : ", ") + name;
+  app.add_option("--fit", args.fit, "parameters to fit, comma-separated: " + known)
       ->required()
       ->delimiter(',');
   app.add_option("--model", args.model,
@@ -161,7 +166,7 @@ int run(int argc, char** argv) {
                   plant::bogie_fit_parameter_names().end(),
                   name) == plant::bogie_fit_parameter_names().end())
       throw runtime::UsageError("--fit: no bogie parameter '" + name +
-                                "' to fit (expected one of k1, k2, c, c_alpha, c_beta, mass)");
+                                "' to fit (expected one of " + known + ")");
   const auto recording = recording::Recording::open(args.recording);
   const std::string model_file = args.model.value_or(args.recording + " (its scenario)");
   scenario::LoadedScenario loaded =
