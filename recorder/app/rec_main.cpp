@@ -129,7 +129,7 @@ int info(const std::filesystem::path& file, bool as_json) {
   print(fmt::format("messages    {}\n", scan.message_count));
   for (const auto& topic : recording.topics())
     print(
-        topic.topic == recording::kEventsTopic
+        topic.events
             ? fmt::format("  {:<22} {:<34} {:>9} msgs  the scenario's faults starting and ending\n",
                           topic.topic, topic.type_name, topic.message_count)
             : fmt::format("  {:<22} {:<34} {:>9} msgs  every {} steps, from {}\n", topic.topic,
@@ -237,7 +237,7 @@ std::string event_markers(const recording::Recording& recording) {
         t, colour, gnuplot_quote(label));
   };
   for (const auto& topic : recording.topics()) {
-    if (topic.topic != recording::kEventsTopic) continue;
+    if (!topic.events) continue;
     const auto library = idl::TypeLibrary::parse(topic.schema_text, recording::schema_label(topic));
     const idl::Decoder decoder(library, topic.type_name);
     const auto column = [&](const std::string& path) {
@@ -429,8 +429,7 @@ int recover(const std::filesystem::path& in, const std::filesystem::path& out) {
   // Messages the run would have had, from each topic's period (>= 1, checked by open()).
   std::uint64_t expected = 0;
   for (const auto& topic : recovered.topics())
-    if (topic.topic != recording::kEventsTopic)
-      expected += (total + topic.period_steps - 1) / topic.period_steps;
+    if (!topic.events) expected += (total + topic.period_steps - 1) / topic.period_steps;
   const std::string last_step =
       report.last_log_time ? std::to_string(*report.last_log_time / base) : std::string("-");
   print(fmt::format("recovered {} chunks, {} messages, steps up to {} of {} into {}\n",

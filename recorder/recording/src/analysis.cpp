@@ -197,7 +197,7 @@ nlohmann::json summary_from_recording(const Recording& recording) {
   const auto base_step_ns = recording.base_step_ns();
   std::map<std::string, std::shared_ptr<void>> samples;
   recording.for_each([&](const RecordedTopic& topic, const mcap::MessageView& message) {
-    if (topic.topic == kEventsTopic) return;  // the scenario's, not a participant's
+    if (topic.events) return;  // the scenario's, not a participant's
     Producer& producer = producers[topic.producer];
     producer.digest.add(message.data);
     ++producer.samples;

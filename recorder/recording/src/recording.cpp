@@ -59,6 +59,8 @@ Recording Recording::open(const std::filesystem::path& path) {
     }
     if (const auto p = channel.metadata.find("producer"); p != channel.metadata.end())
       topic.producer = p->second;
+    if (const auto kind = channel.metadata.find("kind"); kind != channel.metadata.end())
+      topic.events = kind->second == "events";
     if (channel.metadata.contains("period_steps"))
       topic.period_steps = metadata_integer<std::uint32_t>(
           channel.metadata, "period_steps", 1, std::numeric_limits<std::uint32_t>::max(),

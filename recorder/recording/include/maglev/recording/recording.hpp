@@ -25,6 +25,9 @@ struct RecordedTopic {
   std::string producer;     // channel metadata
   std::uint32_t period_steps = 1;
   std::uint64_t message_count = 0;
+  // The scenario's fault events (channel metadata `kind: events`), no participant's samples:
+  // not in the digest, nor in a run's expected message count.
+  bool events = false;
 };
 
 class RecordingError : public std::runtime_error {
