@@ -8,7 +8,8 @@ add_executable(maglev-bench-lockstep lockstep_bench.cpp)
 target_link_libraries(maglev-bench-lockstep PRIVATE maglev_bench_support maglev_launcher maglev_runtime fmt::fmt)
 target_compile_definitions(maglev-bench-lockstep PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 maglev_warnings(maglev-bench-lockstep)
-add_test(NAME bench_lockstep_smoke COMMAND maglev-bench-lockstep --smoke --domain 211)
+add_test(NAME bench_lockstep_smoke COMMAND maglev-bench-lockstep --smoke --domain 211
+  --group plant,sensors,amplifier)
 set_tests_properties(bench_lockstep_smoke PROPERTIES LABELS bench TIMEOUT 300)
 add_subdirectory(mcap)
 add_subdirectory(maggy)
@@ -16,6 +17,7 @@ add_subdirectory(rig)
 add_subdirectory(security)
 add_subdirectory(faults)
 add_subdirectory(soak)
+add_subdirectory(scaling)
 # The live server's cost (steps/s without and with --live and two viewers); Python + Node.
 add_test(NAME bench_live_smoke COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/live/live_cost.py --smoke
   --domain 215)

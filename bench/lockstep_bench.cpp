@@ -2,7 +2,7 @@
 // in one run on one machine (absolute times drift with load; the ratio is what to compare).
 //
 //   maglev-bench-lockstep [--pings N] [--duration S] [--windows 16,1] [--json FILE] [--smoke]
-//                         [--no-recorder]
+//                         [--no-recorder] [--group [NAME=]A,B,...]
 //
 // 1. DDS ping-pong between two processes, same QoS profile and a sample type of the loop's
 //    size: one-way hop latency = half the round trip (median and p99).
@@ -10,7 +10,8 @@
 //    base step, every participant every step, for each lockstep window: steps/s.
 //    Causal hops per step: plant -> sensors -> controller -> amplifier -> plant = 4.
 // 3. The recorder's cost: the loop at the default window without and with the recorder.
-// 4. The same scenario fused (one process, no DDS): steps/s.
+// 4. With --group: the loop with those participants in one process against it apart.
+// 5. The same scenario fused (one process, no DDS): steps/s.
 #include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -211,6 +212,7 @@ int main(int argc, char** argv) {
     std::optional<double> echo_seconds, duration_option;
     bool smoke = false;
     bool no_recorder = false;
+    std::vector<std::string> groups;
     CLI::App app(
         "DDS ping-pong, then the lockstep loop's steps/s per window against the hops it needs,\n"
         "the recorder's cost and the fused runner (docs/benchmarks.md).",
@@ -240,6 +242,11 @@ int main(int argc, char** argv) {
         ->type_name("FILE");
     runtime::add_flag(app, "--smoke", smoke, "a short run (the test suite's)");
     runtime::add_flag(app, "--no-recorder", no_recorder, "skip the recorder's cost");
+    app.add_option("--group", groups,
+                   "also run the loop at window 64 with these participants in one process, "
+                   "against the same loop apart (repeatable)")
+        ->type_name("[NAME=]A,B,...")
+        ->allow_extra_args(false);
     app.footer("Exit codes: 0 done, 1 failed, 4 bad usage.");
     if (const auto done = runtime::parse_command_line(app, argc, argv)) return *done;
     const auto domain = static_cast<std::uint32_t>(domain_option.value_or(77));
@@ -320,6 +327,36 @@ int main(int argc, char** argv) {
                                          {"messages", messages},  {"bytes", bytes}};
         std::filesystem::remove(recording);
       }
+    }
+    // Composed processes: the same loop with the groups, back to back with it apart.
+    if (!groups.empty()) {
+      std::vector<std::string> extra;
+      std::string label;
+      for (const auto& group : groups) {
+        extra.insert(extra.end(), {"--group", group});
+        label += (label.empty() ? "" : " ") + group;
+      }
+      const std::string text = replace_field(timed, "window_steps", "64");
+      const auto apart = run_scenario(text, "apart", false, domain + 1);
+      const auto grouped = run_scenario(text, "grouped", false, domain + 1, extra);
+      const double a = apart["steps_per_s"].get<double>();
+      const double b = grouped["steps_per_s"].get<double>();
+      std::printf(
+          "grouped (--group %s), window 64: %.0f steps/s = %.2f x real time, against %.0f "
+          "apart = %.2f x real time: %.2f x faster   [digests %s %s]\n",
+          label.c_str(), b, grouped["real_time_factor"].get<double>(), a,
+          apart["real_time_factor"].get<double>(), b / a,
+          grouped["digest"].get<std::string>().c_str(), apart["digest"].get<std::string>().c_str());
+      report["groups"] = {{"groups", groups},
+                          {"steps_per_s_grouped", b},
+                          {"real_time_grouped", grouped["real_time_factor"]},
+                          {"steps_per_s_apart", a},
+                          {"real_time_apart", apart["real_time_factor"]},
+                          {"speedup", b / a},
+                          {"digest_grouped", grouped["digest"]},
+                          {"digest_apart", apart["digest"]}};
+      if (grouped["digest"] != apart["digest"])
+        throw std::runtime_error("the grouped run's digest differs from the run apart");
     }
     const auto fused = run_scenario(timed, "fused", true, domain + 2);
     std::printf("fused runner: %.0f steps/s (%.2f us/step)   [digest %s]\n",
