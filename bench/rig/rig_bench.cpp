@@ -3,6 +3,7 @@
 // maglev-rig-emulator standing in for the rig. docs/benchmarks.md, "Rig in the loop".
 //
 //   maglev-bench-rig [--cycles N] [--record] [--security] [--json FILE] [--domain N] [--smoke]
+//                    [--cpus NAME=LIST]... [--rt-priority NAME=P]...
 //   (--security: a lab made for the run, every process authenticated, commands encrypted)
 //
 // One real-time run of scenarios/maggy_rig_emulated.pbtxt (bridge + the 1 kHz LQR/Kalman
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
     bool smoke = false;
     bool record = false;
     bool security = false;
+    std::vector<std::string> cpus, rt_priorities;
     CLI::App app(
         "Latency from a rig record arriving on the serial line to the command packet that "
         "answers\nit leaving the line, against maglev-rig-emulator (docs/benchmarks.md, \"Rig in "
@@ -68,6 +70,13 @@ int main(int argc, char** argv) {
     app.add_option("--json", json_path, "write the figures here")->type_name("FILE");
     runtime::add_integer(app, "--domain", domain_option, 0, 232, "DDS domain (default 78)");
     runtime::add_flag(app, "--smoke", smoke, "a short run (the test suite's)");
+    // The rig PC's options, passed on to maglev-run (docs/benchmarks.md, "The rig loop's tail").
+    app.add_option("--cpus", cpus, "maglev-run --cpus: pin a process (bridge, controller)")
+        ->type_name("NAME=LIST")
+        ->allow_extra_args(false);
+    app.add_option("--rt-priority", rt_priorities, "maglev-run --rt-priority: SCHED_FIFO a process")
+        ->type_name("NAME=P")
+        ->allow_extra_args(false);
     app.footer("Exit codes: 0 done, 1 failed, 4 bad usage.");
     if (const auto done = runtime::parse_command_line(app, argc, argv)) return *done;
     runtime::setup_logging("warn");
@@ -100,6 +109,8 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(25));
     std::vector<std::string> extra;
     if (record) extra = {"--record", (dir / "rig.mcap").string()};
+    for (const auto& value : cpus) extra.insert(extra.end(), {"--cpus", value});
+    for (const auto& value : rt_priorities) extra.insert(extra.end(), {"--rt-priority", value});
     if (security) {
       // A lab of its own for this scenario, made as a lab would (maglev-security init).
       const auto scenario_file = (dir / "rig.pbtxt").string();

@@ -110,6 +110,45 @@ TEST(Lockstep, FusedRunEqualsDistributedRun) {
   }
 }
 
+// --cpus (a rig PC's spare cores) reaches the named process only and changes no sample; a CPU
+// the host lacks is refused by that process, saying so.
+TEST(Lockstep, APinnedProcessRunsTheSameRun) {
+  TempDir dir;
+  const auto file = short_damped(dir);
+  const auto printed = run_command(
+      run_argv(file, test_domain(50), {"--cpus", "controller=0", "--print-commands"}), seconds(30));
+  ASSERT_EQ(printed.exit_code, 0) << printed.err;
+  std::istringstream lines(printed.out);
+  int pinned = 0;
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("--cpus 0") != std::string::npos) {
+      ++pinned;
+      EXPECT_NE(line.find("--participant controller"), std::string::npos) << line;
+    }
+  EXPECT_EQ(pinned, 1) << printed.out;
+
+  const auto apart =
+      run_command(run_argv(file, test_domain(50), {"--summary-json", dir.path("a.json").string()}),
+                  seconds(60));
+  ASSERT_EQ(apart.exit_code, 0) << apart.err;
+  const auto pinned_run = run_command(run_argv(file, test_domain(50),
+                                               {"--cpus", "controller=0", "--cpus", "plant=0-1",
+                                                "--summary-json", dir.path("p.json").string()}),
+                                      seconds(60));
+  ASSERT_EQ(pinned_run.exit_code, 0) << pinned_run.err;
+  EXPECT_EQ(read_json(dir.path("p.json"))["digest"], read_json(dir.path("a.json"))["digest"]);
+
+  const auto missing =
+      run_command(run_argv(file, test_domain(50), {"--cpus", "controller=1000"}), seconds(60));
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.err.find("--cpus: the kernel refused the CPU set"), std::string::npos)
+      << missing.err;
+  const auto unknown =
+      run_command(run_argv(file, test_domain(50), {"--cpus", "nobody=0"}), seconds(30));
+  EXPECT_EQ(unknown.exit_code, 4);
+  EXPECT_NE(unknown.err.find("no participant process 'nobody'"), std::string::npos) << unknown.err;
+}
+
 TEST(Lockstep, BadScenarioFailsBeforeAnyProcessStarts) {
   TempDir dir;
   const auto bad = dir.write("bad.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"),

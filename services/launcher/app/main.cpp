@@ -42,6 +42,7 @@
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
 #include "maglev/runtime/run_monitor.hpp"
+#include "maglev/runtime/scheduling.hpp"
 #include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/faults.hpp"
 #include "maglev/scenario/scenario.hpp"
@@ -73,6 +74,8 @@ struct LaunchOptions {
   std::optional<double> live_max_rate;
   std::optional<std::string> live_max_rate_text;
   participant::RunOptions run;
+  std::vector<std::string> cpus;         // NAME=LIST
+  std::vector<std::string> rt_priority;  // NAME=P
 };
 
 // The text an option was given as (nothing when it was not).
@@ -99,6 +102,27 @@ void add_launch_options(CLI::App& app, LaunchOptions& options) {
   app.add_option("--skip", options.skip, "leave this process out (to start it by hand)")
       ->type_name("NAME")
       ->allow_extra_args(false);
+  app.add_option("--cpus", options.cpus,
+                 "run that participant's process on these CPUs only (repeatable; a rig PC)")
+      ->type_name("NAME=LIST")
+      ->allow_extra_args(false)
+      ->check(runtime::check_with([](const std::string& text) {
+        const auto equals = text.find('=');
+        if (equals == std::string::npos || equals == 0)
+          throw std::invalid_argument("expected NAME=LIST, got '" + text + "'");
+        runtime::parse_cpu_list(text.substr(equals + 1));
+      }));
+  app.add_option("--rt-priority", options.rt_priority,
+                 "run that participant's process SCHED_FIFO at P (1..99; repeatable; needs "
+                 "CAP_SYS_NICE)")
+      ->type_name("NAME=P")
+      ->allow_extra_args(false)
+      ->check(runtime::check_with([](const std::string& text) {
+        const auto equals = text.find('=');
+        if (equals == std::string::npos || equals == 0 ||
+            !runtime::parse_integer(text.substr(equals + 1), 1, 99))
+          throw std::invalid_argument("expected NAME=P with P in 1..99, got '" + text + "'");
+      }));
   // Every number checked before anything starts (the clock gets --ready-timeout as given).
   runtime::add_number(app, "--ready-timeout", options.ready_timeout, runtime::positive("s"),
                       "how long the clock waits for every participant (default: the scenario's)",
@@ -254,6 +278,13 @@ launcher::LaunchPlan plan_launch(const LaunchOptions& args, const scenario::Load
   request.record = args.run.record;
   request.ready_timeout = args.ready_timeout_text;
   request.bin_dir = runtime::executable_dir();
+  for (const auto& [option, values] :
+       {std::pair{"--cpus", &args.cpus}, std::pair{"--rt-priority", &args.rt_priority}})
+    for (const auto& text : *values) {
+      const auto equals = text.find('=');
+      auto& own = request.process_options[text.substr(0, equals)];
+      own.insert(own.end(), {option, text.substr(equals + 1)});
+    }
   if (settings.dds.session.empty()) {
     if (request.here)
       throw runtime::UsageError(

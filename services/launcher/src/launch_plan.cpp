@@ -67,6 +67,11 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
                                   "' in this run (it has: " + names_list() + ")");
   for (const auto& name : request.skip)
     if (!layout.group(name)) plan.participant(name);  // must exist
+  for (const auto& [name, options] : request.process_options)
+    if (std::find(launch.all_participants.begin(), launch.all_participants.end(), name) ==
+        launch.all_participants.end())
+      throw runtime::UsageError("--" + options.front().substr(2) + " " + name +
+                                "=...: no participant process '" + name + "' in this run");
   const auto runs_here = [&](const std::string& name) {
     return !request.here || request.here->count(name) > 0;
   };
@@ -95,6 +100,8 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
     Command command{name, {(request.bin_dir / executable).string()}};
     command.argv.insert(command.argv.end(), common.begin(), common.end());
     command.argv.insert(command.argv.end(), {"--participant", name});
+    if (const auto own = request.process_options.find(name); own != request.process_options.end())
+      command.argv.insert(command.argv.end(), own->second.begin(), own->second.end());
     launch.participants.push_back(std::move(command));
   }
 

@@ -10,6 +10,7 @@
 #include "maglev/runtime/group_host.hpp"
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/process.hpp"
+#include "maglev/runtime/scheduling.hpp"
 #include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/engine_config.hpp"
 #include "maglev/scenario/scenario.hpp"
@@ -23,7 +24,24 @@ void add_participant_options(CLI::App& app, ParticipantOptions& options, bool re
   app.add_option("--participant", options.participant, "which of its participants this process is")
       ->type_name("NAME")
       ->required(required);
+  app.add_option("--cpus", options.cpus,
+                 "run this process's threads on these CPUs only (0,2-3; a rig PC's spare cores)")
+      ->type_name("LIST")
+      ->check(runtime::check_with([](const std::string& text) { runtime::parse_cpu_list(text); }));
+  runtime::add_integer(app, "--rt-priority", options.rt_priority, 1, 99,
+                       "run this process SCHED_FIFO at this priority (needs CAP_SYS_NICE)", "P");
   add_run_options(app, options.run);
+}
+
+void apply_scheduling(const ParticipantOptions& options) {
+  runtime::Scheduling scheduling;
+  if (options.cpus) scheduling.cpus = runtime::parse_cpu_list(*options.cpus);
+  if (options.rt_priority) scheduling.rt_priority = static_cast<int>(*options.rt_priority);
+  try {
+    runtime::apply_scheduling(scheduling);
+  } catch (const std::exception& error) {
+    throw runtime::UsageError(error.what());
+  }
 }
 
 namespace {
@@ -71,6 +89,7 @@ int run_group(const scenario::LoadedScenario& loaded, const RunSettings& setting
 int run_participant(const ParticipantOptions& options, std::string_view program) {
   runtime::setup_logging(options.run.log_level.value_or(""));
   runtime::install_stop_signals();
+  apply_scheduling(options);
   const auto loaded = scenario::load_scenario(options.scenario);
   const std::string& name = options.participant;
   const RunSettings settings = run_settings(options.run, loaded);

@@ -316,6 +316,7 @@ int main(int argc, char** argv) {
     if (const auto done = runtime::parse_command_line(app, argc, argv)) return *done;
     runtime::setup_logging(options.participant.run.log_level.value_or(""));
     runtime::install_stop_signals();
+    participant::apply_scheduling(options.participant);  // before the bridge's threads start
     return options.probe ? probe(options) : bridge(options);
   });
 }

@@ -5,6 +5,7 @@
 // over several hosts; --print-commands prints every command of the launch.
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -31,6 +32,8 @@ struct LaunchRequest {
   std::optional<std::string> record;          // --record FILE
   std::optional<std::string> ready_timeout;   // --ready-timeout S, for the clock
   std::filesystem::path bin_dir;              // where the maglev executables are
+  // Options for one process only, by its name (--cpus NAME=LIST, --rt-priority NAME=P).
+  std::map<std::string, std::vector<std::string>> process_options;
 };
 
 struct LaunchPlan {

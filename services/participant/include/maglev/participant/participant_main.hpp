@@ -4,6 +4,7 @@
 //
 //   PROGRAM --scenario FILE --participant NAME [run options: add_run_options]
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -15,16 +16,23 @@ struct ParticipantOptions {
   std::string scenario;
   std::string participant;
   RunOptions run;
+  // This process only (a rig PC with cores to spare): --cpus LIST, --rt-priority P.
+  std::optional<std::string> cpus;
+  std::optional<long long> rt_priority;
 };
 
-// --scenario FILE, --participant NAME (required unless a program has another mode) and the run
-// options.
+// --scenario FILE, --participant NAME (required unless a program has another mode), --cpus,
+// --rt-priority and the run options.
 void add_participant_options(CLI::App& app, ParticipantOptions& options, bool required = true);
 
-// What a participant process's exit code says (the footer of its usage).
+// Applies --cpus and --rt-priority to this process, before it starts any thread (every thread
+// it makes inherits them). Throws runtime::UsageError saying what the kernel refused.
+void apply_scheduling(const ParticipantOptions& options);
+
 // The executable that hosts a group of participants (process_layout.hpp).
 inline constexpr std::string_view kGroupProgram = "maglev-group";
 
+// What a participant process's exit code says (the footer of its usage).
 inline constexpr const char* kParticipantExitCodes =
     "Exit codes: 0 run complete, 1 failed, 2 aborted (another participant failed), 3 timeout,\n"
     "4 bad usage or scenario (nothing started), 130 interrupted.";

@@ -1,0 +1,25 @@
+#pragma once
+// Where a process's threads run: the CPUs it may use and a real-time priority (SCHED_FIFO),
+// for a rig PC with cores to spare (docs/benchmarks.md, "The rig loop's tail"). Applied
+// before the process starts any thread, so every thread it makes (DDS's, the bridge's)
+// inherits it.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace maglev::runtime {
+
+struct Scheduling {
+  std::vector<int> cpus;  // none: every CPU
+  std::optional<int> rt_priority;
+};
+
+// "0,2-3" -> {0, 2, 3}. Throws std::invalid_argument saying what is wrong.
+std::vector<int> parse_cpu_list(const std::string& text);
+
+// Throws std::runtime_error naming what the kernel refused: a CPU this host does not have, a
+// priority without CAP_SYS_NICE.
+void apply_scheduling(const Scheduling& scheduling);
+
+}  // namespace maglev::runtime
