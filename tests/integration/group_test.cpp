@@ -4,6 +4,8 @@
 // named.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "process_runner.hpp"
@@ -30,6 +32,11 @@ Run run(const std::filesystem::path& file, const TempDir& dir, const std::string
   Run result{r.exit_code, r.out, r.err, {}};
   if (std::filesystem::exists(summary)) result.summary = read_json(summary);
   return result;
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 std::string recording_digest(const std::filesystem::path& file) {
@@ -87,6 +94,67 @@ TEST(Groups, AGroupedRunIsTheDistributedRunAndTheFusedRun) {
         << grouped.err;
   }
   EXPECT_TRUE(find_processes({domain, "--qos"}).empty());
+}
+
+// The participants of a scenario text, in order (the `name:` first in each participant block).
+std::vector<std::string> participant_names(const std::string& text) {
+  std::vector<std::string> names;
+  std::istringstream lines(text);
+  bool in_participant = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("participant {", 0) == 0) in_participant = true;
+    const auto name = line.find("name: \"");
+    if (in_participant && name != std::string::npos && line.rfind("  name:", 0) == 0) {
+      const auto begin = name + 7;
+      names.push_back(line.substr(begin, line.find('"', begin) - begin));
+      in_participant = false;
+    }
+  }
+  return names;
+}
+
+// Every shipped scenario but the rig's, cut short, with everything but its controllers in one
+// group: the fused run's digest.
+TEST(Groups, EveryShippedScenarioGroupedGivesItsFusedDigest) {
+  TempDir dir;
+  const std::string domain = std::to_string(test_domain(51));
+  int checked = 0;
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(source_dir() / "scenarios")) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    std::string text = read_text(entry.path());
+    if (text.find("rig_bridge") != std::string::npos || text.find("REAL_TIME") != std::string::npos)
+      continue;  // real time against a rig: its timing, not its samples, is the run
+    const std::string name = entry.path().stem().string();
+    SCOPED_TRACE(name);
+    std::vector<std::pair<std::string, std::string>> changes;
+    // The faults' windows end by 2.0 s; Maggy's dropout drops the magnet at 0.69 s by design.
+    const bool faults = entry.path().parent_path().filename() == "faults";
+    changes.push_back({"duration_s", name == "maggy_field_dropout" ? "0.6"
+                                     : faults                      ? "2.2"
+                                                                   : "0.5"});
+    const bool designed = text.find("design_file:") != std::string::npos;
+    if (designed)
+      changes.push_back({"design_file", "\"" + dir.path(name + ".design.json").string() + "\""});
+    const auto file = dir.write(name + ".pbtxt", scenario_variant(entry.path(), changes));
+    if (designed) {
+      const auto design = run_command(
+          {(bin_dir() / "maglev-design").string(), "--scenario", file.string()}, seconds(120));
+      ASSERT_EQ(design.exit_code, 0) << design.err;
+    }
+    std::string group;
+    for (const auto& participant : participant_names(text))
+      if (participant.find("controller") == std::string::npos)
+        group += (group.empty() ? "" : ",") + participant;
+    if (group.find(',') == std::string::npos) continue;  // nothing to group
+    const auto grouped = run(file, dir, name, {"--domain", domain, "--group", group});
+    ASSERT_EQ(grouped.exit_code, 0) << group << "\n" << grouped.err;
+    EXPECT_EQ(grouped.summary["digest"].get<std::string>(), fused_digest(file, dir)) << group;
+    ++checked;
+  }
+  // 35 shipped: 2 against a rig, 14 paper scenarios of one plant and the controller re-run
+  // (a replay and the controller) have nothing to group.
+  EXPECT_GE(checked, 18);
 }
 
 TEST(Groups, PerTopicRecordingAndAScenarioGroup) {
