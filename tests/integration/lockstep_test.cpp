@@ -138,9 +138,11 @@ TEST(Lockstep, APinnedProcessRunsTheSameRun) {
   ASSERT_EQ(pinned_run.exit_code, 0) << pinned_run.err;
   EXPECT_EQ(read_json(dir.path("p.json"))["digest"], read_json(dir.path("a.json"))["digest"]);
 
-  const auto missing =
-      run_command(run_argv(file, test_domain(50), {"--cpus", "controller=1000"}), seconds(60));
-  EXPECT_NE(missing.exit_code, 0);
+  // The process refuses a CPU this host lacks before it joins anything (exit 4, usage).
+  const auto missing = run_command({(bin_dir() / "maglev-controller").string(), "--scenario", file,
+                                    "--participant", "controller", "--cpus", "1000"},
+                                   seconds(30));
+  EXPECT_EQ(missing.exit_code, 4) << missing.err;
   EXPECT_NE(missing.err.find("--cpus: the kernel refused the CPU set"), std::string::npos)
       << missing.err;
   const auto unknown =

@@ -46,13 +46,11 @@ void apply_scheduling(const ParticipantOptions& options) {
 
 namespace {
 
-int run_group(const scenario::LoadedScenario& loaded, const RunSettings& settings,
-              const scenario::ScenarioPlan& plan, const ProcessLayout& layout,
-              const ProcessGroup& group) {
-  const auto lockstep = scenario::effective_lockstep(loaded.scenario);
-  runtime::GroupHostOptions host;
-  host.name = group.name;
-  host.dds = settings.dds;
+// What a single participant's host and a group's share: the scenario's lockstep settings and
+// whether samples go to the recorder or a live viewer in batches.
+template <class HostOptions>
+void set_lockstep(HostOptions& host, const scenario::LockstepSettings& lockstep,
+                  const RunSettings& settings) {
   host.window_steps = lockstep.window_steps;
   host.ready_timeout_s = lockstep.ready_timeout_s;
   host.stall_timeout_s = lockstep.stall_timeout_s;
@@ -60,6 +58,16 @@ int run_group(const scenario::LoadedScenario& loaded, const RunSettings& setting
   host.record_batches = settings.record && settings.record->batched;
   host.live_batches = settings.live_feed;
   host.real_time = lockstep.real_time;
+}
+
+int run_group(const scenario::LoadedScenario& loaded, const RunSettings& settings,
+              const scenario::ScenarioPlan& plan, const ProcessLayout& layout,
+              const ProcessGroup& group) {
+  const auto lockstep = scenario::effective_lockstep(loaded.scenario);
+  runtime::GroupHostOptions host;
+  host.name = group.name;
+  host.dds = settings.dds;
+  set_lockstep(host, lockstep, settings);
   // Members step in the plan's feedthrough order, as in the fused runner.
   std::vector<std::unique_ptr<Component>> components;
   for (const std::size_t index : plan.feedthrough_order) {
@@ -125,13 +133,7 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
     host.expected_writers.push_back(layout.writer_of(input.topic));
   for (const auto& output : me.outputs)
     host.expected_readers.push_back(layout.outside_readers(output.topic, name));
-  host.window_steps = lockstep.window_steps;
-  host.ready_timeout_s = lockstep.ready_timeout_s;
-  host.stall_timeout_s = lockstep.stall_timeout_s;
-  host.liveliness_timeout_s = lockstep.liveliness_timeout_s;
-  host.record_batches = settings.record && settings.record->batched;
-  host.live_batches = settings.live_feed;
-  host.real_time = lockstep.real_time;
+  set_lockstep(host, lockstep, settings);
   host.engine.skip_missing_steps = lockstep.real_time;
 
   auto component = scenario::make_component(loaded, name, scenario::Hosting::kOwnProcess);

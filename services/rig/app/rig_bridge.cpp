@@ -7,16 +7,15 @@
 
 #include <chrono>
 #include <cmath>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <limits>
 
 #include "maglev/maggy/signals.hpp"
 #include "maglev/runtime/participant_host.hpp"
+#include "maglev/runtime/take_decoded.hpp"
 
 namespace maglev::rig_bridge {
 
 using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
@@ -40,13 +39,10 @@ class RigBridge::CommandListener final : public DataReaderListener {
   void on_data_available(DataReader* reader) override {
     // An exception must not leave a DDS thread (std::terminate, the coils as they were).
     try {
-      SampleInfo info;
-      while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        Signal value;
-        const runtime::Stamp stamp = codec_.decode(sample_.get(), value);
-        bridge_.on_command(stamp, value.get<PwmDuties>());
-      }
+      runtime::take_decoded(reader, sample_.get(), codec_,
+                            [&](const runtime::Stamp& stamp, const Signal& value) {
+                              bridge_.on_command(stamp, value.get<PwmDuties>());
+                            });
     } catch (const std::exception& error) {
       bridge_.zeros_then_fail("on a command from " + bridge_.setup_.topics.command + ": " +
                               error.what());

@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <nlohmann/json.hpp>
 
 #include "maglev/core/digest.hpp"
@@ -15,11 +14,11 @@
 #include "maglev/runtime/participant_host.hpp"
 #include "maglev/runtime/sample_batch_writer.hpp"
 #include "maglev/runtime/signal_codec.hpp"
+#include "maglev/runtime/take_decoded.hpp"
 
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
@@ -127,13 +126,9 @@ class GroupHost::Impl final : public LockstepTask {
     void on_data_available(DataReader* reader) override {
       // An exception must not leave a DDS thread (std::terminate): it fails the group.
       try {
-        SampleInfo info;
-        while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
-          if (!info.valid_data) continue;
-          Signal value;
-          const Stamp stamp = codec_.decode(sample_.get(), value);
+        take_decoded(reader, sample_.get(), codec_, [&](const Stamp& stamp, Signal value) {
           host_.on_input(*this, stamp, value);
-        }
+        });
       } catch (const std::exception& error) {
         host_.session_->fail("input '" + topic_ + "': " + error.what());
       }

@@ -4,7 +4,6 @@
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "maglev/core/digest.hpp"
 #include "maglev/core/run_metrics.hpp"
@@ -15,11 +14,11 @@
 #include "maglev/runtime/output_writers.hpp"
 #include "maglev/runtime/sample_batch_writer.hpp"
 #include "maglev/runtime/signal_codec.hpp"
+#include "maglev/runtime/take_decoded.hpp"
 
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::types::ReturnCode_t;
 
 std::string describe_unmatched(const DdsContext& dds,
                                const std::vector<std::pair<std::string, DataWriter*>>& writers,
@@ -119,13 +118,9 @@ class ParticipantHost::Impl final : public LockstepTask {
     void on_data_available(DataReader* reader) override {
       // An exception must not leave a DDS thread (std::terminate): it fails the participant.
       try {
-        SampleInfo info;
-        while (reader->take_next_sample(sample_.get(), &info) == ReturnCode_t::RETCODE_OK) {
-          if (!info.valid_data) continue;
-          Signal value;
-          const Stamp stamp = codec_.decode(sample_.get(), value);
+        take_decoded(reader, sample_.get(), codec_, [&](const Stamp& stamp, Signal value) {
           host_.on_input(index_, stamp, std::move(value));
-        }
+        });
       } catch (const std::exception& error) {
         host_.session_->fail("input '" + host_.component_.inputs()[index_].topic +
                              "': " + error.what());
