@@ -65,8 +65,14 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
       if (!known(name))
         throw runtime::UsageError("--here: no process '" + name +
                                   "' in this run (it has: " + names_list() + ")");
-  for (const auto& name : request.skip)
-    if (!layout.group(name)) plan.participant(name);  // must exist
+  for (const auto& name : request.skip) {
+    if (layout.group(name)) continue;
+    plan.participant(name);  // must exist
+    if (layout.process_of(name) != name)
+      throw runtime::UsageError("--skip " + name + ": it runs in group '" +
+                                layout.process_of(name) + "'; skip the group, or leave " + name +
+                                " out of --group");
+  }
   for (const auto& [name, options] : request.process_options)
     if (std::find(launch.all_participants.begin(), launch.all_participants.end(), name) ==
         launch.all_participants.end())
