@@ -152,9 +152,9 @@ TEST(Groups, EveryShippedScenarioGroupedGivesItsFusedDigest) {
     EXPECT_EQ(grouped.summary["digest"].get<std::string>(), fused_digest(file, dir)) << group;
     ++checked;
   }
-  // 35 shipped: 2 against a rig, 14 paper scenarios of one plant and the controller re-run
+  // 37 shipped: 3 against a rig, 14 paper scenarios of one plant and the controller re-run
   // (a replay and the controller) have nothing to group.
-  EXPECT_GE(checked, 18);
+  EXPECT_GE(checked, 19);
 }
 
 TEST(Groups, PerTopicRecordingAndAScenarioGroup) {
@@ -191,7 +191,8 @@ TEST(Groups, ABadGroupIsRefusedBeforeAnythingStarts) {
       {"plant", "expected at least two participants"},
       {"sensors=plant,amplifier", "the name is already a process of the run"},
       {"plant,amplifier --group plant,sensors", "plant is already in group"},
-      {"a=plant,", "empty participant name"}};
+      {"a=plant,", "empty participant name"},
+      {"plant,amplifier --skip plant", "--skip plant: it runs in group 'group_plant_amplifier'"}};
   for (const auto& [group, expected] : cases) {
     std::vector<std::string> extra = {"--group"};
     std::string rest = group;

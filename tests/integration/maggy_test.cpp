@@ -63,6 +63,42 @@ TEST(Maggy, HoversFromATwoMillimetreOffsetDistributedAndFused) {
   EXPECT_EQ(nlohmann::json::parse(s.out)["digest"], distributed["digest"]);
 }
 
+// The identification run: the excitation moves the magnet (mostly in z: the lateral loop
+// rejects it), which stays levitated, and the run is the same fused and distributed (the PRBS
+// is a function of the sample and the seed).
+TEST(Maggy, AnExcitedHoverStaysUpAndMovesTheMagnet) {
+  TempDir dir;
+  const auto file = designed(dir, "maggy_excitation");
+  const auto r =
+      run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(test_domain(52)),
+                   "--summary-json", dir.path("d.json").string()},
+                  seconds(180));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = read_json(dir.path("d.json"));
+  const auto& magnet = summary["metrics"]["magnet"];
+  EXPECT_LT(magnet["lateral"]["peak"].get<double>(), 5e-3);
+  EXPECT_LT(std::abs(magnet["dof"]["z"]["peak_deviation"].get<double>()), 5e-3);
+  EXPECT_EQ(fused_digest(file, dir), summary["digest"]);
+
+  // The same hover without the excitation block: z moves much less.
+  std::ifstream in(file);
+  std::string text{std::istreambuf_iterator<char>(in), {}};
+  const auto begin = text.find("    excitation {");
+  ASSERT_NE(begin, std::string::npos);
+  text.erase(begin, text.find("    }\n", begin) + 6 - begin);
+  const auto plain = dir.write("plain.pbtxt", text);
+  const auto p = run_command(
+      {bin("maglev-run"), plain.string(), "--fused", "--summary-json", dir.path("p.json").string()},
+      seconds(120));
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const auto without = read_json(dir.path("p.json"));
+  EXPECT_NE(without["digest"], summary["digest"]);
+  const double z_rms = magnet["dof"]["z"]["rms_deviation"].get<double>();
+  const double plain_z_rms =
+      without["metrics"]["magnet"]["dof"]["z"]["rms_deviation"].get<double>();
+  EXPECT_GT(z_rms, 2.0 * plain_z_rms) << z_rms << " against " << plain_z_rms;
+}
+
 TEST(Maggy, RecoversFromALateralImpulse) {
   TempDir dir;
   const auto file = designed(dir, "maggy_impulse");

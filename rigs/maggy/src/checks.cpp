@@ -3,6 +3,7 @@
 #include <map>
 
 #include "maglev/maggy/signals.hpp"
+#include "maglev/maggy_controller/excitation.hpp"
 #include "maglev/registry/kind.hpp"
 #include "maglev/registry/wave_message.hpp"
 #include "maglev/rig/rig_bridge_config.hpp"
@@ -173,6 +174,19 @@ void check_maggy_controller_kind(const MaggyController& c, const registry::KindC
   if (c.has_estimator_acceleration_m_s2_per_sqrt_hz())
     check.positive(context.key, "estimator_acceleration_m_s2_per_sqrt_hz",
                    c.estimator_acceleration_m_s2_per_sqrt_hz());
+  if (c.has_excitation()) {
+    // Small and safe: an identification run must not be what drops the magnet.
+    const auto& e = c.excitation();
+    const std::string key = join_path(context.key, "excitation");
+    if (!e.has_amplitude_duty())
+      check.error(join_path(key, "amplitude_duty"), std::string(kMissing));
+    else
+      check.in_range(key, "amplitude_duty", e.amplitude_duty(), 1.0,
+                     maggy_controller::kMaxExcitationDuty);
+    if (e.hold_samples() < 1) check.error(join_path(key, "hold_samples"), "expected at least 1");
+    check.non_negative(key, "start_s", e.start_s());
+    if (e.has_duration_s()) check.positive(key, "duration_s", e.duration_s());
+  }
 }
 
 void check_rig_bridge_kind(const RigBridge& bridge, const registry::KindContext& context,

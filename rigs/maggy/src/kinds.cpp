@@ -49,9 +49,9 @@ void register_kinds(registry::Registry& registry) {
         return list_ports(&maggy_controller::MaggyController::declare_ports,
                           estimator_mode(config));
       },
-      [](const sc::MaggyController& config, const KindContext&) {
-        return std::make_unique<maggy_controller::MaggyController>(
-            to_maggy_controller_config(config));
+      [](const sc::MaggyController& config, const KindContext& context) {
+        return std::make_unique<maggy_controller::MaggyController>(to_maggy_controller_config(
+            config, context.scenario.seed(), context.participant.name()));
       },
       check_maggy_controller_kind));
   // Ports only: the bridge is the maglev-rig-bridge process (it throws if stepped).

@@ -88,7 +88,8 @@ maggy_controller::EstimatorMode estimator_mode(const MaggyController& controller
 }
 
 maggy_controller::MaggyControllerConfig to_maggy_controller_config(
-    const MaggyController& controller) {
+    const MaggyController& controller, std::uint64_t scenario_seed,
+    std::string_view participant_name) {
   maggy_controller::MaggyControllerConfig config;
   try {
     config.design = maggy_controller::load_design(controller.design_file());
@@ -100,6 +101,18 @@ maggy_controller::MaggyControllerConfig to_maggy_controller_config(
   config.start = controller.initialise_from_first_reading()
                      ? maggy_controller::StartEstimate::kFitPosition
                      : maggy_controller::StartEstimate::kEquilibrium;
+  if (controller.has_excitation()) {
+    const auto& e = controller.excitation();
+    const double period_s = config.design.sample_period_s;
+    auto& out = config.excitation;
+    out.amplitude_duty = e.amplitude_duty();
+    out.hold_samples = e.hold_samples();
+    out.start_sample = static_cast<std::uint64_t>(std::llround(e.start_s() / period_s));
+    if (e.has_duration_s())
+      out.end_sample =
+          out.start_sample + static_cast<std::uint64_t>(std::llround(e.duration_s() / period_s));
+    out.seed = derive_seed(scenario_seed, participant_name, 1);  // 0 is the sensors' stream
+  }
   return config;
 }
 

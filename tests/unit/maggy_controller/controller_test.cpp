@@ -80,6 +80,73 @@ TEST(MaggyController, RejectsAnotherPeriodOrSensorCount) {
   EXPECT_THROW(law.update(two), ModelError);
 }
 
+TEST(PrbsExcitation, ASequencePerSolenoidHeldAndOnlyInItsWindow) {
+  PrbsExcitation e;
+  e.amplitude_duty = 200;
+  e.hold_samples = 5;
+  e.start_sample = 10;
+  e.end_sample = 5010;
+  e.seed = 7;
+  EXPECT_EQ(e.at(9), (std::array<double, 4>{}));
+  EXPECT_EQ(e.at(5010), (std::array<double, 4>{}));
+  std::array<int, 4> positive{};
+  bool solenoids_differ = false;
+  for (std::uint64_t k = 10; k < 5010; ++k) {
+    const auto now = e.at(k);
+    for (std::size_t s = 0; s < 4; ++s) {
+      EXPECT_EQ(std::abs(now[s]), 200.0);
+      positive[s] += now[s] > 0 && (k - 10) % 5 == 0 ? 1 : 0;
+    }
+    solenoids_differ = solenoids_differ || now[0] != now[1];
+    if ((k - 10) % 5 != 0) {
+      EXPECT_EQ(now, e.at(k - 1)) << "held within its 5 samples, " << k;
+    }
+  }
+  EXPECT_TRUE(solenoids_differ);
+  // 1 000 values per solenoid: about half of them positive (binomial, 6 sigma = 95).
+  for (const int count : positive) {
+    EXPECT_GT(count, 400);
+    EXPECT_LT(count, 600);
+  }
+  PrbsExcitation other = e;
+  other.seed = 8;
+  bool seeds_differ = false;
+  for (std::uint64_t k = 10; k < 60; ++k) seeds_differ = seeds_differ || other.at(k) != e.at(k);
+  EXPECT_TRUE(seeds_differ);
+}
+
+TEST(MaggyController, AnExcitationIsAddedToTheDutyTheEstimatorSees) {
+  MaggyControllerConfig config = config_for(v2());
+  config.excitation.amplitude_duty = 100;
+  config.excitation.seed = 3;
+  MaggyController excited(config);
+  MaggyController plain(config_for(v2()));
+  const Signal readings = readings_at(v2(), Eigen::VectorXd::Zero(14));
+  const std::array<const Signal*, 1> inputs{&readings};
+  const InputFrame in(inputs);
+  StepContext ctx;
+  ctx.period_ns = static_cast<std::int64_t>(std::llround(v2().sample_period_s * 1e9));
+  std::array<Signal, 1> outputs{};
+  std::array<std::uint8_t, 1> written{};
+  OutputFrame out(outputs, written);
+  plain.output(ctx, in, out);
+  EXPECT_EQ(outputs[0].get<PwmDuties>().duty, (std::array<std::int16_t, 4>{0, 0, 0, 0}));
+  excited.output(ctx, in, out);
+  // At the equilibrium the feedback commands nothing: the duty is the excitation itself.
+  const auto added = config.excitation.at(0);
+  for (std::size_t s = 0; s < 4; ++s)
+    EXPECT_EQ(outputs[0].get<PwmDuties>().duty[s], static_cast<std::int16_t>(added[s]));
+  // The next command answers the estimate the excited duty moved (the estimator saw it).
+  ctx.step = 1;
+  ctx.time_ns = ctx.period_ns;
+  excited.output(ctx, in, out);
+  const auto next = outputs[0].get<PwmDuties>().duty;
+  const auto added_next = config.excitation.at(1);
+  bool feedback = false;
+  for (std::size_t s = 0; s < 4; ++s) feedback = feedback || next[s] != added_next[s];
+  EXPECT_TRUE(feedback);
+}
+
 TEST(MaggyControlLaw, AtTheEquilibriumCommandsNothing) {
   MaggyControlLaw law(config_for(v2()));
   for (int k = 0; k < 10; ++k) {

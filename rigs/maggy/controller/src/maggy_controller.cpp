@@ -144,7 +144,8 @@ PwmDuties MaggyControlLaw::update_full_state(const MagnetTruth& truth) {
   return command();
 }
 
-// c_k = u0 − K [ξ̂; c_{k−1} − u0; …; c_{k−D} − u0], rounded and clamped; published D later.
+// c_k = u0 − K [ξ̂; c_{k−1} − u0; …; c_{k−D} − u0] (+ the excitation), rounded and clamped;
+// published D later.
 PwmDuties MaggyControlLaw::command() {
   const Eigen::Index delay = static_cast<Eigen::Index>(publish_line_.size());
   feedback_state_.head(nc_) = estimate_.head(nc_);
@@ -165,7 +166,7 @@ PwmDuties MaggyControlLaw::command() {
     initialised_ = false;
   } else {
     for (Eigen::Index s = 0; s < kCoilStates; ++s) {
-      const double rounded = std::round(raw(s));
+      const double rounded = std::round(raw(s) + excitation_[static_cast<std::size_t>(s)]);
       const double clamped = std::clamp(rounded, -design_.duty_limit, design_.duty_limit);
       if (clamped != rounded) command.status |= pwm_status::kClamped;
       command.duty[static_cast<std::size_t>(s)] = static_cast<std::int16_t>(clamped);
@@ -189,7 +190,9 @@ MaggyController::Ports MaggyController::declare_ports(PortList& ports, Estimator
 }
 
 MaggyController::MaggyController(const MaggyControllerConfig& config)
-    : law_(config), port_(declare_ports(mutable_ports(), config.mode)) {}
+    : law_(config),
+      excitation_(config.excitation),
+      port_(declare_ports(mutable_ports(), config.mode)) {}
 
 void MaggyController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
   const double designed_s = law_.design().sample_period_s;
@@ -197,6 +200,8 @@ void MaggyController::output(const StepContext& ctx, const InputFrame& in, Outpu
     throw ModelError("maggy controller: designed for a " + std::to_string(designed_s * 1e6) +
                      " µs period, run at " + std::to_string(ctx.period_s() * 1e6) +
                      " µs: redesign with maglev-design --sample-rate-hz");
+  if (excitation_.amplitude_duty != 0.0)
+    law_.set_excitation(excitation_.at(static_cast<std::uint64_t>(ctx.time_ns / ctx.period_ns)));
   // Full-state mode is the one that declared the truth input.
   const PwmDuties duties = port_.truth_in ? law_.update_full_state(in.get(*port_.truth_in))
                                           : law_.update(in.get(port_.field_in));

@@ -24,9 +24,11 @@ field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(
 hbridge::HBridgeAmplifierConfig to_hbridge_config(const scenario::HBridgeAmplifier& amplifier);
 // The controller's estimator, which decides its ports (no design file read).
 maggy_controller::EstimatorMode estimator_mode(const scenario::MaggyController& controller);
-// Reads the design file (throws std::invalid_argument when it is missing or malformed).
+// Reads the design file (throws std::invalid_argument when it is missing or malformed). An
+// excitation draws its sequence from derive_seed(scenario_seed, participant_name, 1).
 maggy_controller::MaggyControllerConfig to_maggy_controller_config(
-    const scenario::MaggyController& controller);
+    const scenario::MaggyController& controller, std::uint64_t scenario_seed = 0,
+    std::string_view participant_name = "");
 
 // The rig bridge: seconds become integer ns and µs (rounded); no I/O (the device is opened by
 // maglev-rig-bridge).

@@ -23,6 +23,7 @@
 #include "maglev/core/component.hpp"
 #include "maglev/maggy/signals.hpp"
 #include "maglev/maggy_controller/design.hpp"
+#include "maglev/maggy_controller/excitation.hpp"
 
 namespace maglev::maggy_controller {
 
@@ -46,6 +47,7 @@ struct MaggyControllerConfig {
   ControllerDesign design;
   EstimatorMode mode = EstimatorMode::kFieldSensors;
   StartEstimate start = StartEstimate::kFitPosition;
+  PrbsExcitation excitation;  // none by default
 };
 
 // The control law without the component wrapper.
@@ -57,6 +59,9 @@ class MaggyControlLaw {
   PwmDuties update(const FieldReadings& readings);
   // One period from the true state (full-state mode).
   PwmDuties update_full_state(const MagnetTruth& truth);
+  // Duty counts added to the next command before it is rounded and clamped (an
+  // identification run's excitation); the estimator then sees what was published.
+  void set_excitation(const std::array<double, kSolenoids>& added) { excitation_ = added; }
 
   // Estimated design state ξ̂ (absolute: x0 + deviation), after the last update.
   Eigen::VectorXd estimate() const { return design_.x0 + estimate_; }
@@ -86,6 +91,7 @@ class MaggyControlLaw {
   // The last D commands c_{k−D} … c_{k−1} (oldest first), waiting out the delay; also the
   // LQR's delay-chain states.
   std::deque<PwmDuties> publish_line_;
+  std::array<double, kSolenoids> excitation_{};
   bool started_ = false;
   bool initialised_ = false;
   bool used_measurement_ = false;
@@ -108,6 +114,7 @@ class MaggyController final : public Component {
 
  private:
   MaggyControlLaw law_;
+  PrbsExcitation excitation_;
   Ports port_;
 };
 
