@@ -76,12 +76,13 @@ class Intruder {
   nlohmann::json stop() {
     process_->interrupt();
     const auto& r = process_->wait();
-    // Its report is the last line that is a JSON object (Fast DDS logs its refusals on
-    // stdout around it).
+    // Its report is the last line that is a JSON object. Fast DDS's log thread writes its
+    // refusals on the same stdout, and may write one right after the report, before its
+    // newline: a log entry starts with a colour escape, so the report ends before it.
     std::string last;
     std::istringstream lines(r.out);
     for (std::string line; std::getline(lines, line);)
-      if (line.rfind("{\"", 0) == 0) last = line;
+      if (line.rfind("{\"", 0) == 0) last = line.substr(0, line.find('\x1b'));
     try {
       return nlohmann::json::parse(last);
     } catch (const std::exception&) {
