@@ -151,6 +151,23 @@ TEST(Lockstep, APinnedProcessRunsTheSameRun) {
   EXPECT_NE(unknown.err.find("no participant process 'nobody'"), std::string::npos) << unknown.err;
 }
 
+// A declared compute delay lets the controller publish step k's command before step k's
+// readings (lookahead): the same samples distributed as fused.
+TEST(Lockstep, AComputeDelayRunsAheadWithTheSameSamples) {
+  TempDir dir;
+  std::string text = scenario_variant(source_dir() / "bench/scenarios/bogie_lockstep_1ms.pbtxt",
+                                      {{"duration_s", "0.5"}});
+  const auto at = text.find("  bogie_controller {\n");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 21, "    compute_delay_samples: 1\n");
+  const auto file = dir.write("delayed.pbtxt", text);
+  const auto r =
+      run_command(run_argv(file, test_domain(53), {"--summary-json", dir.path("d.json").string()}),
+                  seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(dir.path("d.json"))["digest"], fused_digest(file, dir));
+}
+
 TEST(Lockstep, BadScenarioFailsBeforeAnyProcessStarts) {
   TempDir dir;
   const auto bad = dir.write("bad.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"),

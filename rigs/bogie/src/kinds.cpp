@@ -45,7 +45,10 @@ void register_kinds(registry::Registry& registry) {
       check_coil_amplifier_kind));
   registry.add_kind(make_kind<sc::BogieController>(
       "bogie_controller", "maglev-controller",
-      registry::fixed_ports(&controller::BogieController::declare_ports),
+      [](const sc::BogieController& config, const KindContext&) {
+        return list_ports(&controller::BogieController::declare_ports,
+                          config.compute_delay_samples());
+      },
       [](const sc::BogieController& config, const KindContext&) {
         return std::make_unique<controller::BogieController>(to_controller_parameters(config));
       },

@@ -334,6 +334,14 @@ TEST(BogieController, DeclaresGapsInputAndCommandOutput) {
   EXPECT_EQ(controller.outputs()[0].signal_type, signal_type<CoilVoltages>());
 }
 
+TEST(BogieController, AComputeDelayMakesTheGapsNoFeedthroughInput) {
+  BogieControllerParameters p = unit_params();
+  p.compute_delay_samples = 1;
+  const BogieController delayed(p);
+  ASSERT_EQ(delayed.inputs().size(), 1u);
+  EXPECT_EQ(delayed.inputs()[0].feedthrough, Feedthrough::kNone);
+}
+
 TEST(BogieController, ComputeDelayShiftsTheOutputByExactlyDSamples) {
   for (const std::uint32_t delay : {0u, 1u, 3u}) {
     BogieControllerParameters p = proportional_only(1.0e4, 3.0e3, 2.0e3);

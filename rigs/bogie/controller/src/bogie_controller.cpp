@@ -169,28 +169,37 @@ CoilVoltages BogieControlLaw::update(const GapReadings& gaps, double period_s) {
   return command;
 }
 
-BogieController::Ports BogieController::declare_ports(PortList& ports) {
-  return {ports.input<GapReadings>(topics::kBogieGaps),
+BogieController::Ports BogieController::declare_ports(PortList& ports,
+                                                      std::uint32_t compute_delay_samples) {
+  return {ports.input<GapReadings>(topics::kBogieGaps, compute_delay_samples > 0
+                                                           ? Feedthrough::kNone
+                                                           : Feedthrough::kDirect),
           ports.output<CoilVoltages>(topics::kBogieCoilCommand)};
 }
 
 BogieController::BogieController(const BogieControllerParameters& params)
-    : law_(params), port_(declare_ports(mutable_ports())) {}
+    : law_(params), port_(declare_ports(mutable_ports(), params.compute_delay_samples)) {}
 
-// u_k = law(y_k) computed now, published d periods later: out_k = u_{k−d}, 0 V for k < d.
+// u_k = law(y_k), published d periods later: out_k = u_{k−d}, 0 V for k < d. Without a delay
+// u_k is computed and published at once; with one, output(k) publishes the line's oldest
+// command and advance(k) computes u_k from y_k into it.
 void BogieController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
-  CoilVoltages command = law_.update(in.get(port_.gaps_in), ctx.period_s());
   const std::size_t delay = law_.parameters().compute_delay_samples;
-  if (delay > 0) {
-    delay_line_.push_back(command);
-    if (delay_line_.size() > delay) {
-      command = delay_line_.front();
-      delay_line_.pop_front();
-    } else {
-      command = CoilVoltages{};
-    }
+  if (delay == 0) {
+    out.set(port_.command_out, law_.update(in.get(port_.gaps_in), ctx.period_s()));
+    return;
+  }
+  CoilVoltages command{};
+  if (delay_line_.size() == delay) {
+    command = delay_line_.front();
+    delay_line_.pop_front();
   }
   out.set(port_.command_out, command);
+}
+
+void BogieController::advance(const StepContext& ctx, const InputFrame& in) {
+  if (law_.parameters().compute_delay_samples == 0) return;
+  delay_line_.push_back(law_.update(in.get(port_.gaps_in), ctx.period_s()));
 }
 
 }  // namespace maglev::controller

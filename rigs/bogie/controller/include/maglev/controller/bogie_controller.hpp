@@ -71,9 +71,13 @@ class BogieController final : public Component {
     InputPort<GapReadings> gaps_in;
     OutputPort<CoilVoltages> command_out;
   };
-  static Ports declare_ports(PortList& ports);
+  // With a compute delay the command of step k was computed from earlier readings, so the
+  // gaps are not a direct-feedthrough input: the command goes out as soon as the step is
+  // granted, and the loop needs one hop fewer per step (lookahead, issue 13).
+  static Ports declare_ports(PortList& ports, std::uint32_t compute_delay_samples = 0);
   explicit BogieController(const BogieControllerParameters& params);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
+  void advance(const StepContext& ctx, const InputFrame& in) override;
 
  private:
   BogieControlLaw law_;
