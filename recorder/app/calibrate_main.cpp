@@ -52,34 +52,34 @@ scenario::Participant* bogie_plant_of(scenario::Scenario& scenario, const std::s
                             "bogie model (Maggy: not yet)");
 }
 
-// The recorded samples of one signal type, decoded, with their steps.
-template <SignalData T>
-std::vector<std::pair<std::uint64_t, T>> recorded(const recording::Recording& recording) {
-  const auto& codec = registry::codec_for<T>();
-  std::vector<std::pair<std::uint64_t, T>> out;
-  const auto sample = codec.make_sample();
-  recording.for_each([&](const recording::RecordedTopic& topic, const mcap::MessageView& message) {
-    if (topic.type_name != codec.idl_type_name()) return;
-    codec.deserialize(message.data.data(), message.data.size(), sample.get());
-    Signal value;
-    const runtime::Stamp stamp = codec.decode(sample.get(), value);
-    out.emplace_back(stamp.step, value.get<T>());
-  });
-  return out;
-}
-
+// The recording's gap readings and, for a model with coils, its coil currents: one pass over
+// the file.
 plant::MeasuredRun measured_run(const recording::Recording& recording,
                                 const scenario::Participant& plant, bool coils) {
   plant::MeasuredRun run;
   run.base_step_ns = recording.base_step_ns();
   run.plant_period_steps = plant.period_steps();
-  for (const auto& [step, gaps] : recorded<GapReadings>(recording))
-    run.gaps.push_back({step, gaps.gap_m, gaps.status});
+  const auto& gap_codec = registry::codec_for<GapReadings>();
+  const auto& current_codec = registry::codec_for<CoilCurrents>();
+  const auto gap_sample = gap_codec.make_sample();
+  const auto current_sample = current_codec.make_sample();
+  recording.for_each([&](const recording::RecordedTopic& topic, const mcap::MessageView& message) {
+    const bool gaps = topic.type_name == gap_codec.idl_type_name();
+    if (!gaps && !(coils && topic.type_name == current_codec.idl_type_name())) return;
+    const auto& codec = gaps ? gap_codec : current_codec;
+    void* sample = gaps ? gap_sample.get() : current_sample.get();
+    codec.deserialize(message.data.data(), message.data.size(), sample);
+    Signal value;
+    const runtime::Stamp stamp = codec.decode(sample, value);
+    if (gaps) {
+      const auto& readings = value.get<GapReadings>();
+      run.gaps.push_back({stamp.step, readings.gap_m, readings.status});
+    } else {
+      run.currents.push_back(value.get<CoilCurrents>());
+    }
+  });
   if (run.gaps.empty())
     throw std::runtime_error(recording.path().string() + " has no gap readings (GapReadings)");
-  if (coils)
-    for (const auto& [step, currents] : recorded<CoilCurrents>(recording))
-      run.currents.push_back(currents);
   return run;
 }
 
