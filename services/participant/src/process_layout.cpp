@@ -7,17 +7,6 @@
 
 namespace maglev::participant {
 
-namespace {
-
-bool valid_name(const std::string& name) {
-  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '-';
-  });
-}
-
-}  // namespace
-
 ProcessGroup parse_group(const std::string& text) {
   ProcessGroup group;
   std::string list = text;
@@ -48,7 +37,7 @@ std::vector<ProcessGroup> check_groups(const scenario::ScenarioPlan& plan,
   std::set<std::string> names;
   for (auto& group : groups) {
     const std::string which = "group '" + group.name + "'";
-    if (!valid_name(group.name))
+    if (!scenario::valid_participant_name(group.name))
       throw std::invalid_argument(which + ": a name may contain only letters, digits, '_' and '-'");
     if (plan.index_of(group.name) < plan.participants.size() || group.name == "clock" ||
         group.name == scenario::kRecorderName || group.name == "discovery-server")

@@ -270,4 +270,14 @@ ScenarioPlan with_recorder(ScenarioPlan plan, bool batched) {
   return plan;
 }
 
+bool valid_participant_name(std::string_view name) {
+  if (name.empty()) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 }  // namespace maglev::scenario

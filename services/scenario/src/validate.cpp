@@ -73,16 +73,6 @@ void check_deployment(Checker& check, const Deployment& deployment) {
 
 // ---------------------------------------------------------------- participants
 
-bool valid_participant_name(const std::string& name) {
-  if (name.empty()) return false;
-  for (const char c : name) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-';
-    if (!ok) return false;
-  }
-  return true;
-}
-
 // A topic, or a prefix of topics when it ends in '/' (remap).
 bool valid_topic_name(const std::string& name) {
   if (name.empty() || name.front() == '/') return false;

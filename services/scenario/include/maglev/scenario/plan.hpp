@@ -44,6 +44,9 @@ struct ScenarioPlan {
   std::vector<std::string> names() const;
 };
 
+// A participant's (or a process group's) name: non-empty, letters, digits, '_' and '-' only.
+bool valid_participant_name(std::string_view name);
+
 // The recorder's reserved participant name; it subscribes to every topic of the run.
 inline constexpr const char* kRecorderName = topics::kRecorderParticipant;
 
