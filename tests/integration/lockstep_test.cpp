@@ -240,6 +240,53 @@ TEST(Lockstep, AParticipantThatDiesIsNamed) {
   EXPECT_TRUE(find_processes({std::to_string(domain), "--qos"}).empty()) << "processes left behind";
 }
 
+// A process that hangs in its teardown after a run that ended well (seen once in CI: a run
+// complete, then maglev-run waiting for ever) is named with its threads and killed, and the
+// run, whose results are all in, succeeds. The stand-in: maglev-sensors behind a wrapper that
+// runs it and then waits, deaf to SIGTERM, in a bin directory of its own.
+TEST(Lockstep, AProcessThatHangsAfterTheRunIsNamedAndKilled) {
+  TempDir dir;
+  const auto bin = dir.path("bin");
+  std::filesystem::create_directory(bin);
+  for (const auto& entry : std::filesystem::directory_iterator(bin_dir()))
+    std::filesystem::create_symlink(entry.path(), bin / entry.path().filename());
+  // maglev-run finds the others beside its own (resolved) path: a copy, not a link.
+  std::filesystem::remove(bin / "maglev-run");
+  std::filesystem::copy_file(bin_dir() / "maglev-run", bin / "maglev-run");
+  std::filesystem::remove(bin / "maglev-sensors");
+  const auto wrapper = dir.write("bin/maglev-sensors",
+                                 "#!/usr/bin/env python3\n"
+                                 "import os, signal, subprocess, sys, time\n"
+                                 "env = dict(os.environ, MAGLEV_LAUNCHER_PID=str(os.getpid()))\n"
+                                 "subprocess.call(['" +
+                                     (bin_dir() / "maglev-sensors").string() +
+                                     "'] + sys.argv[1:], env=env)\n"
+                                     "signal.signal(signal.SIGTERM, signal.SIG_IGN)\n"
+                                     "signal.signal(signal.SIGINT, signal.SIG_IGN)\n"
+                                     "time.sleep(600)\n");
+  std::filesystem::permissions(wrapper, std::filesystem::perms::owner_all);
+  const auto file = short_damped(dir);
+  const int domain = test_domain(54);
+  const auto started = std::chrono::steady_clock::now();
+  const auto r =
+      run_command({(bin / "maglev-run").string(), file, "--domain", std::to_string(domain),
+                   "--summary-json", dir.path("s.json").string()},
+                  seconds(90));
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  ASSERT_FALSE(r.timed_out) << r.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string all = r.out + r.err;
+  EXPECT_NE(all.find("maglev-run: sensors has not exited 15 s after the run ended (its threads: "),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("killing it. The run's results are complete"), std::string::npos) << all;
+  EXPECT_LT(took, 60.0);
+  const auto s = read_json(dir.path("s.json"));
+  EXPECT_EQ(s["participants"]["sensors"]["samples"], 300);
+  EXPECT_TRUE(find_processes({std::to_string(domain), "--qos"}).empty()) << "processes left behind";
+}
+
 TEST(Lockstep, AModelErrorStopsTheRunAndIsNamed) {
   TempDir dir;
   // 20 kN down for 0.1 s drives the bogie onto the rail.

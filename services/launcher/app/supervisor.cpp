@@ -30,6 +30,12 @@ constexpr auto kStopGrace = std::chrono::seconds(5);
 // How long the processes told that the clock is lost, or a stopped one resumed, have to stop
 // on their own before SIGTERM.
 constexpr auto kTellGrace = std::chrono::milliseconds(500);
+// How long the others have to exit once the run ended well (the clock, or with no clock here
+// a participant, exited 0). Every result is written by then: the clock's before it exits, a
+// participant's digest in its DONE, the recorder's file when the run ends. A process still
+// there hangs in its teardown (seen once in CI: nothing said, maglev-run waited forever), so
+// it is named with what its threads are doing and killed.
+constexpr auto kExitGrace = std::chrono::seconds(15);
 
 std::optional<nlohmann::json> read_json(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -140,7 +146,12 @@ class Supervisor {
         child->set_exited(status);
         exit_order_.push_back(child.get());
         if (child->name() == kClockName) kill_the_unresponsive();
-        if (abnormal(*child) && !stopping_ && !interrupted_) on_abnormal_exit(*child);
+        if (!abnormal(*child) && !exit_deadline_ &&
+            (child->name() == kClockName || !options_.clock_here))
+          exit_deadline_ = SteadyClock::now() + kExitGrace;
+        if (abnormal(*child) && !stopping_ && !interrupted_ &&
+            hung_at_exit_.count(child.get()) == 0)
+          on_abnormal_exit(*child);
       }
     }
   }
@@ -266,6 +277,18 @@ class Supervisor {
         }
       stop_deadline_.reset();
     }
+    if (exit_deadline_ && now > *exit_deadline_) {
+      for (auto& child : processes_)
+        if (child->running()) {
+          progress_.print_line("maglev-run: " + child->name() + " has not exited " +
+                               std::to_string(std::chrono::seconds(kExitGrace).count()) +
+                               " s after the run ended (its threads: " + child->describe_threads() +
+                               "); killing it. The run's results are complete");
+          child->send_signal(SIGKILL);
+          hung_at_exit_.insert(child.get());
+        }
+      exit_deadline_.reset();
+    }
     if (services_deadline_ && now > *services_deadline_) {
       for (auto& service : services_)
         if (service->running()) {
@@ -279,16 +302,20 @@ class Supervisor {
   // The culprit: the first child seen dying or stopped without saying why, else the first
   // participant that failed on its own (not aborted by the clock, not stopped by us), else
   // the clock, else whoever exited abnormally first.
+  // One killed for hanging after a run that ended well failed nothing: it is not a culprit.
   const ChildProcess* culprit() const {
     if (first_lost_ != nullptr) return first_lost_;
+    const auto failed = [&](const ChildProcess* c) {
+      return abnormal(*c) && hung_at_exit_.count(c) == 0;
+    };
     for (const auto* c : exit_order_)
-      if (c->name() != kClockName && abnormal(*c) && c->exit_code() != ExitCode::kExitAborted &&
+      if (c->name() != kClockName && failed(c) && c->exit_code() != ExitCode::kExitAborted &&
           stopped_by_launcher_.count(c) == 0)
         return c;
     for (const auto* c : exit_order_)
-      if (c->name() == kClockName && abnormal(*c)) return c;
+      if (c->name() == kClockName && failed(c)) return c;
     for (const auto* c : exit_order_)
-      if (abnormal(*c)) return c;
+      if (failed(c)) return c;
     return nullptr;
   }
 
@@ -339,7 +366,8 @@ class Supervisor {
   std::map<int, std::pair<ChildProcess*, std::unique_ptr<LineBuffer>>> streams_;
   std::vector<const ChildProcess*> exit_order_;
   std::set<const ChildProcess*> stopped_by_launcher_;
-  const ChildProcess* first_lost_ = nullptr;  // the first seen dying or stopped unannounced
+  std::set<const ChildProcess*> hung_at_exit_;  // killed after the run had ended well
+  const ChildProcess* first_lost_ = nullptr;    // the first seen dying or stopped unannounced
   std::map<const ChildProcess*, std::string> stopped_how_;  // "stopped by signal 19 (...)"
   std::optional<SteadyClock::time_point> terminate_at_;
   bool stopping_ = false;
@@ -347,6 +375,7 @@ class Supervisor {
   bool services_stopping_ = false;
   std::optional<SteadyClock::time_point> stop_deadline_;
   std::optional<SteadyClock::time_point> services_deadline_;
+  std::optional<SteadyClock::time_point> exit_deadline_;
   char buffer_[65536];
 };
 

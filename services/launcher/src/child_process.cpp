@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <utility>
 
@@ -119,6 +121,35 @@ std::string ChildProcess::describe_exit() const {
     return "killed by signal " + std::to_string(term_signal_) + " (" + strsignal(term_signal_) +
            ")";
   return "exit code " + std::to_string(exit_code_);
+}
+
+namespace {
+std::string read_first_line(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+}  // namespace
+
+std::string ChildProcess::describe_threads() const {
+  if (!running_) return "";
+  std::error_code error;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid_) + "/task";
+  std::vector<std::string> threads;
+  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+    // stat: "TID (comm) STATE ...": the state is the field after the last ')'.
+    const std::string stat = read_first_line(task.path() / "stat");
+    const auto close = stat.rfind(')');
+    const std::string state =
+        close != std::string::npos && close + 2 < stat.size() ? stat.substr(close + 2, 1) : "?";
+    std::string wchan = read_first_line(task.path() / "wchan");
+    if (wchan.empty() || wchan == "0") wchan = "-";
+    threads.push_back(read_first_line(task.path() / "comm") + " " + state + " " + wchan);
+  }
+  std::string text;
+  for (const auto& thread : threads) text += (text.empty() ? "" : ", ") + thread;
+  return text.empty() ? "no thread readable" : text;
 }
 
 std::vector<std::string> LineBuffer::feed(const char* data, std::size_t size) {

@@ -37,6 +37,10 @@ class ChildProcess {
   int exit_code() const { return exit_code_; }      // -1 if killed by a signal
   int term_signal() const { return term_signal_; }  // 0 if it exited normally
   std::string describe_exit() const;                // "exit code 1" / "killed by signal 9 (Killed)"
+  // What a running child's threads are doing, from /proc: "main S futex_wait_queue, dds.udp.7412
+  // S do_sys_poll, ..." (name, state, the kernel function it sleeps in). Said of a child that
+  // does not exit, so that a hang names where it is.
+  std::string describe_threads() const;
 
  private:
   std::string name_;
