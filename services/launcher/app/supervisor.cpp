@@ -30,11 +30,11 @@ constexpr auto kStopGrace = std::chrono::seconds(5);
 // How long the processes told that the clock is lost, or a stopped one resumed, have to stop
 // on their own before SIGTERM.
 constexpr auto kTellGrace = std::chrono::milliseconds(500);
-// How long the others have to exit once the run ended well (the clock, or with no clock here
-// a participant, exited 0). Every result is written by then: the clock's before it exits, a
-// participant's digest in its DONE, the recorder's file when the run ends. A process still
-// there hangs in its teardown (seen once in CI: nothing said, maglev-run waited forever), so
-// it is named with what its threads are doing and killed.
+// How long the others have to exit once the run ended well: a process exits 0 only after the
+// run's end (the clock once it has written its result, the others when it said so). Every result is
+// written by then: the clock's before it exits, a participant's digest in its DONE, the recorder's
+// file when the run ends. A process still there hangs in its teardown (seen once in CI: nothing
+// said, maglev-run waited forever), so it is named with what its threads are doing and killed.
 constexpr auto kExitGrace = std::chrono::seconds(15);
 
 std::optional<nlohmann::json> read_json(const std::filesystem::path& path) {
@@ -146,9 +146,7 @@ class Supervisor {
         child->set_exited(status);
         exit_order_.push_back(child.get());
         if (child->name() == kClockName) kill_the_unresponsive();
-        if (!abnormal(*child) && !exit_deadline_ &&
-            (child->name() == kClockName || !options_.clock_here))
-          exit_deadline_ = SteadyClock::now() + kExitGrace;
+        if (!abnormal(*child) && !exit_deadline_) exit_deadline_ = SteadyClock::now() + kExitGrace;
         if (abnormal(*child) && !stopping_ && !interrupted_ &&
             hung_at_exit_.count(child.get()) == 0)
           on_abnormal_exit(*child);
