@@ -155,14 +155,40 @@ void check_field_sensors_kind(const FieldSensors& sensors, const registry::KindC
   }
 }
 
-void check_hbridge_kind(const HBridgeAmplifier& amplifier, const registry::KindContext& context,
-                        ConfigCheck& check) {
-  const auto& c = amplifier.channel();
-  const std::string channel_key = join_path(context.key, "channel");
+void check_hbridge_channel(ConfigCheck& check, const HBridgeChannel& c,
+                           const std::string& channel_key) {
   check.positive(channel_key, "supply_v", c.supply_v());
   check.positive(channel_key, "resistance_ohm", c.resistance_ohm());
   check.positive(channel_key, "inductance_h", c.inductance_h());
   check.positive(channel_key, "current_limit_a", c.current_limit_a());
+}
+
+void check_hbridge_kind(const HBridgeAmplifier& amplifier, const registry::KindContext& context,
+                        ConfigCheck& check) {
+  check_hbridge_channel(check, amplifier.channel(), join_path(context.key, "channel"));
+}
+
+void check_maggy_shadow_kind(const MaggyShadow& shadow, const registry::KindContext& context,
+                             ConfigCheck& check) {
+  const std::string model_key = join_path(context.key, "model");
+  check_maggy_plant(check, shadow.model(), model_key);
+  // Where the magnet starts and what pushes it are the rig's: the shadow takes both from the
+  // readings.
+  if (shadow.model().has_initial())
+    check.error(join_path(model_key, "initial"),
+                "a shadow starts from the pose fitted to the first readings: remove `initial`");
+  if (shadow.model().disturbance_size() > 0)
+    check.error(join_path(model_key, "disturbance"),
+                "a shadow is not pushed: a disturbance on the rig shows in its residuals");
+  check_hbridge_channel(check, shadow.channel(), join_path(context.key, "channel"));
+  const auto& p = shadow.pull_back();
+  const std::string key = join_path(context.key, "pull_back");
+  check.int_in_range(key, "every_steps", p.every_steps(), 0, 1'000'000);
+  if (!(p.position_gain() > 0.0 && p.position_gain() <= 1.0))
+    check.error(join_path(key, "position_gain"), "expected (0, 1]" + got(p.position_gain()));
+  if (!(p.velocity_gain() >= 0.0 && p.velocity_gain() < 2.0))
+    check.error(join_path(key, "velocity_gain"), "expected [0, 2)" + got(p.velocity_gain()));
+  check.int_in_range(key, "iterations", p.iterations(), 1, 100);
 }
 
 void check_maggy_controller_kind(const MaggyController& c, const registry::KindContext& context,

@@ -73,6 +73,25 @@ void from_idl(const idl::FieldMeasurement& d, FieldReadings& s) {
   s.sensor_count = d.sensor_count();
 }
 
+void to_idl(const FieldPrediction& s, idl::FieldPrediction& d) {
+  d.predicted_t(flatten3(s.predicted_t));
+  d.residual_t(flatten3(s.residual_t));
+  d.status(copy_array<std::uint32_t>(s.status));
+  d.sensor_count(s.sensor_count);
+  d.flags(s.flags);
+  d.position_m(s.position_m);
+  d.euler_rad(s.euler_rad);
+}
+void from_idl(const idl::FieldPrediction& d, FieldPrediction& s) {
+  s.predicted_t = unflatten3<kFieldSensors>(d.predicted_t());
+  s.residual_t = unflatten3<kFieldSensors>(d.residual_t());
+  s.status = copy_array<std::uint32_t>(d.status());
+  s.sensor_count = d.sensor_count();
+  s.flags = d.flags();
+  s.position_m = d.position_m();
+  s.euler_rad = d.euler_rad();
+}
+
 void to_idl(const PwmDuties& s, idl::PwmCommand& d) {
   d.duty(s.duty);
   d.status(s.status);
@@ -105,6 +124,9 @@ void register_codecs(registry::Registry& registry) {
   registry.add_codec(
       make_typed_codec<FieldReadings, idl::FieldMeasurement, idl::FieldMeasurementPubSubType>(
           "maglev::maggy::FieldMeasurement", kFile, to_idl, from_idl));
+  registry.add_codec(
+      make_typed_codec<FieldPrediction, idl::FieldPrediction, idl::FieldPredictionPubSubType>(
+          "maglev::maggy::FieldPrediction", kFile, to_idl, from_idl));
   registry.add_codec(make_typed_codec<PwmDuties, idl::PwmCommand, idl::PwmCommandPubSubType>(
       "maglev::maggy::PwmCommand", kFile, to_idl, from_idl));
   registry.add_codec(

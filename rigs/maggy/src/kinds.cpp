@@ -1,5 +1,5 @@
 // Maggy's participant kinds (seed 001): plant, field sensors, H-bridge amplifier, controller,
-// and the bridge to the physical rig.
+// the bridge to the physical rig, and the shadow plant beside a run.
 #include "maglev/maggy/model_configs.hpp"
 #include "maglev/registry/kind.hpp"
 
@@ -16,6 +16,8 @@ void check_maggy_controller_kind(const scenario::MaggyController&, const registr
                                  registry::ConfigCheck&);
 void check_rig_bridge_kind(const scenario::RigBridge&, const registry::KindContext&,
                            registry::ConfigCheck&);
+void check_maggy_shadow_kind(const scenario::MaggyShadow&, const registry::KindContext&,
+                             registry::ConfigCheck&);
 
 void register_kinds(registry::Registry& registry) {
   using registry::KindContext;
@@ -54,6 +56,16 @@ void register_kinds(registry::Registry& registry) {
             config, context.scenario.seed(), context.participant.name()));
       },
       check_maggy_controller_kind));
+  // Beside the run, not in it: its digest is left out of the run's.
+  auto shadow = make_kind<sc::MaggyShadow>(
+      "maggy_shadow", "maglev-plant",
+      registry::fixed_ports(&maggy_shadow::MaggyShadow::declare_ports),
+      [](const sc::MaggyShadow& config, const KindContext&) {
+        return std::make_unique<maggy_shadow::MaggyShadow>(to_maggy_shadow_config(config));
+      },
+      check_maggy_shadow_kind);
+  shadow.observer = true;
+  registry.add_kind(std::move(shadow));
   // Ports only: the bridge is the maglev-rig-bridge process (it throws if stepped).
   auto bridge = make_kind<sc::RigBridge>(
       "rig_bridge", "maglev-rig-bridge", registry::fixed_ports(&rig::RigBridgePorts::declare_ports),

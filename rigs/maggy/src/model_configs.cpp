@@ -69,15 +69,29 @@ field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(
   return config;
 }
 
+namespace {
+hbridge::HBridgeChannelParameters to_hbridge_channel(const HBridgeChannel& c) {
+  return {c.supply_v(), c.resistance_ohm(), c.inductance_h(), c.current_limit_a()};
+}
+}  // namespace
+
 hbridge::HBridgeAmplifierConfig to_hbridge_config(const HBridgeAmplifier& amplifier) {
   hbridge::HBridgeAmplifierConfig config;
-  for (auto& channel : config.channels) {
-    const HBridgeChannel& c = amplifier.channel();
-    channel.supply_v = c.supply_v();
-    channel.resistance_ohm = c.resistance_ohm();
-    channel.inductance_h = c.inductance_h();
-    channel.current_limit_a = c.current_limit_a();
-  }
+  for (auto& channel : config.channels) channel = to_hbridge_channel(amplifier.channel());
+  return config;
+}
+
+maggy_shadow::MaggyShadowConfig to_maggy_shadow_config(const MaggyShadow& shadow) {
+  const maggy::MaggyPlantConfig plant = to_maggy_plant_config(shadow.model());
+  maggy_shadow::MaggyShadowConfig config;
+  config.params = plant.params;
+  config.options = plant.options;
+  config.substeps = plant.substeps;
+  config.equilibrium_z_m = plant.equilibrium_z_m;
+  config.channel = to_hbridge_channel(shadow.channel());
+  const MaggyPullBack& p = shadow.pull_back();
+  config.pull_back = {p.every_steps(), p.position_gain(), p.velocity_gain(),
+                      static_cast<int>(p.iterations())};
   return config;
 }
 

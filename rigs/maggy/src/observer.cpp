@@ -1,5 +1,6 @@
 // Maggy's run metrics: transient of the magnet's pose, lateral offset, peak force; solenoid
-// energy and currents; field-sensor saturation and dropouts; PWM duties. Running sums and
+// energy and currents; field-sensor saturation and dropouts; PWM duties; a shadow plant's
+// residuals. Running sums and
 // extremes only: its memory does not grow with the run.
 #include <algorithm>
 #include <cmath>
@@ -18,7 +19,7 @@ class MaggyObserver final : public SignalObserver {
  public:
   std::vector<SignalTypeId> signal_types() const override {
     return {signal_type<MagnetTruth>(), signal_type<SolenoidCurrents>(),
-            signal_type<FieldReadings>(), signal_type<PwmDuties>()};
+            signal_type<FieldReadings>(), signal_type<PwmDuties>(), signal_type<FieldPrediction>()};
   }
 
   void observe(std::int64_t time_ns, std::int64_t period_ns, const Signal& value) override {
@@ -55,6 +56,10 @@ class MaggyObserver final : public SignalObserver {
         fields_.saturated += (field->status[i] & field_status::kSaturated) ? 1 : 0;
         fields_.dropouts += (field->status[i] & field_status::kDropout) ? 1 : 0;
       }
+      return;
+    }
+    if (const auto* prediction = value.get_if<FieldPrediction>()) {
+      observe_shadow(*prediction);
       return;
     }
     if (const auto* pwm = value.get_if<PwmDuties>()) {
@@ -100,6 +105,7 @@ class MaggyObserver final : public SignalObserver {
                     {"clamped_samples", pwm_.clamped},
                     {"safe_state_samples", pwm_.safe_state}};
     }
+    if (shadow_.samples > 0) out["shadow"] = shadow_json();
     if (fields_.samples > 0) {
       out["field_sensors"] = {{"samples", fields_.samples},
                               {"saturated_readings", fields_.saturated},
@@ -129,6 +135,66 @@ class MaggyObserver final : public SignalObserver {
     std::uint64_t saturated = 0;
     std::uint64_t dropouts = 0;
   } fields_;
+  // A shadow plant's residuals: RMS and peak per sensor axis over the samples it predicted
+  // (those with a fresh reading, not the first after a start).
+  void observe_shadow(const FieldPrediction& p) {
+    ++shadow_.samples;
+    shadow_.pull_backs += (p.flags & shadow_status::kPulledBack) ? 1 : 0;
+    shadow_.resets += (p.flags & shadow_status::kReset) ? 1 : 0;
+    shadow_.sensor_count = std::max(shadow_.sensor_count, p.sensor_count);
+    if (p.flags & shadow_status::kStarting) return;
+    ++shadow_.predicted;
+    for (std::size_t s = 0; s < p.sensor_count && s < kFieldSensors; ++s) {
+      if (p.status[s] & (field_status::kDropout | field_status::kSaturated)) continue;
+      for (std::size_t axis = 0; axis < 3; ++axis) {
+        auto& a = shadow_.axes[s][axis];
+        const double e = p.residual_t[s][axis];
+        ++a.samples;
+        a.sum_sq += e * e;
+        a.peak = std::max(a.peak, std::abs(e));
+      }
+    }
+  }
+
+  nlohmann::json shadow_json() const {
+    static constexpr const char* kAxes[] = {"x", "y", "z"};
+    nlohmann::json sensors = nlohmann::json::array();
+    double sum_sq = 0.0;
+    std::uint64_t n = 0;
+    for (std::size_t s = 0; s < shadow_.sensor_count && s < kFieldSensors; ++s) {
+      nlohmann::json sensor;
+      for (std::size_t axis = 0; axis < 3; ++axis) {
+        const auto& a = shadow_.axes[s][axis];
+        sum_sq += a.sum_sq;
+        n += a.samples;
+        sensor[kAxes[axis]] = {
+            {"rms", a.samples > 0 ? std::sqrt(a.sum_sq / static_cast<double>(a.samples)) : 0.0},
+            {"peak", a.peak}};
+      }
+      sensors.push_back(sensor);
+    }
+    return {{"unit", "T"},
+            {"samples", shadow_.samples},
+            {"predicted_samples", shadow_.predicted},
+            {"pull_backs", shadow_.pull_backs},
+            {"resets", shadow_.resets},
+            {"rms", n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0},
+            {"sensors", sensors}};
+  }
+
+  struct AxisResidual {
+    std::uint64_t samples = 0;
+    double sum_sq = 0.0;
+    double peak = 0.0;
+  };
+  struct ShadowStats {
+    std::uint64_t samples = 0;
+    std::uint64_t predicted = 0;
+    std::uint64_t pull_backs = 0;
+    std::uint64_t resets = 0;
+    std::uint32_t sensor_count = 0;
+    std::array<std::array<AxisResidual, 3>, kFieldSensors> axes{};
+  } shadow_;
   struct PwmStats {
     std::uint64_t samples = 0;
     std::int32_t peak_duty = 0;

@@ -50,6 +50,25 @@ std::string field_sensor_lines(const nlohmann::json& sensors) {
                      number(sensors, "dropout_readings"));
 }
 
+// The shadow's residuals, one row per sensor: RMS and peak per axis, mT.
+std::string shadow_lines(const nlohmann::json& shadow) {
+  std::string text = fmt::format(
+      "  shadow: residual RMS {:.4f} mT over {:.0f} predicted samples ({:.0f} pull-backs, {:.0f} "
+      "resets)\n",
+      number(shadow, "rms") * 1e3, number(shadow, "predicted_samples"),
+      number(shadow, "pull_backs"), number(shadow, "resets"));
+  const auto& sensors = shadow["sensors"];
+  for (std::size_t s = 0; s < sensors.size(); ++s) {
+    text += fmt::format("    sensor {}:", s + 1);
+    for (const char* axis : {"x", "y", "z"})
+      text += fmt::format("  B{} RMS {:.4f} peak {:.4f} mT", axis,
+                          number(sensors[s][axis], "rms") * 1e3,
+                          number(sensors[s][axis], "peak") * 1e3);
+    text += "\n";
+  }
+  return text;
+}
+
 std::vector<registry::PlotSeries> per_solenoid(const char* field) {
   std::vector<registry::PlotSeries> series;
   for (int i = 0; i < 4; ++i)
@@ -64,6 +83,7 @@ void register_presentation(registry::Registry& registry) {
   registry.add_summary({"solenoids", solenoid_lines});
   registry.add_summary({"pwm", pwm_lines});
   registry.add_summary({"field_sensors", field_sensor_lines});
+  registry.add_summary({"shadow", shadow_lines});
 
   registry.add_plot_panels(
       "maglev::maggy::MagnetState",
@@ -81,6 +101,16 @@ void register_presentation(registry::Registry& registry) {
       field.series.push_back({fmt::format("field_t[{}]", 3 * sensor + axis),
                               fmt::format("sensor {} B{}", sensor + 1, kAxes[axis]), 1e3});
   registry.add_plot_panels("maglev::maggy::FieldMeasurement", {field});
+  registry::PlotPanel residual{"Shadow residuals (measured − predicted)", "residual [mT]", {}};
+  for (int sensor = 0; sensor < 3; ++sensor)
+    for (int axis = 0; axis < 3; ++axis)
+      residual.series.push_back({fmt::format("residual_t[{}]", 3 * sensor + axis),
+                                 fmt::format("sensor {} B{}", sensor + 1, kAxes[axis]), 1e3});
+  registry.add_plot_panels("maglev::maggy::FieldPrediction",
+                           {residual,
+                            {"Shadow magnet position (lateral)",
+                             "position [mm]",
+                             {{"position_m[0]", "x", kMmPerM}, {"position_m[1]", "y", kMmPerM}}}});
   registry.add_plot_panels("maglev::maggy::SolenoidCurrent",
                            {{"Solenoid currents", "current [A]", per_solenoid("current_a")}});
   registry.add_plot_panels("maglev::maggy::PwmCommand",

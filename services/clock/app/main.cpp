@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
       if (p.kind == "rig_bridge") clock.rig_drives_steps = true;
     // One status per process: a group reports for its members (process_layout.hpp).
     clock.participants = participant::process_layout(plan, settings).processes();
+    clock.observers = plan.observers();
     clock.base_step_ns = loaded.plan.base_step_ns;
     clock.final_step = loaded.plan.total_steps - 1;
     clock.window_steps = lockstep.window_steps;

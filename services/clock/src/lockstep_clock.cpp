@@ -479,8 +479,9 @@ class Clock final {
     nlohmann::json participants = nlohmann::json::object();
     const auto add = [&](const std::string& name, std::uint64_t digest, std::uint64_t samples,
                          nlohmann::json partial) {
-      // Sinks (the recorder) publish nothing: the run digest is about what the run produced.
-      if (samples > 0) digests[name] = digest;
+      // Sinks (the recorder) publish nothing, observers (a shadow) watch: the run digest is
+      // about what the run produced.
+      if (samples > 0 && options_.observers.count(name) == 0) digests[name] = digest;
       participants[name] = {{"digest", digest_hex(digest)}, {"samples", samples}};
       if (!partial.is_null()) partials.emplace_back(name, std::move(partial));
     };

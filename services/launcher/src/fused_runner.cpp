@@ -266,7 +266,9 @@ nlohmann::json FusedRun::completed_result() {
   for (std::size_t p = 0; p < members_.size(); ++p) {
     const auto& name = plan_.participants[p].name;
     const runtime::OutputPublisher& publisher = *members_[p].publisher;
-    if (publisher.samples_published() > 0) digests[name] = publisher.digest();
+    // The run's digest is the clock's rule: what the run produced, observers left out.
+    if (publisher.samples_published() > 0 && !plan_.participants[p].observer)
+      digests[name] = publisher.digest();
     participants[name] = {{"digest", digest_hex(publisher.digest())},
                           {"samples", publisher.samples_published()}};
     partials.emplace_back(name, publisher.observer().partial());

@@ -100,6 +100,11 @@ std::string_view executable_for_kind(std::string_view kind) {
   return found != nullptr ? std::string_view(found->executable) : std::string_view();
 }
 
+bool observer_kind(std::string_view kind) {
+  const registry::ParticipantKind* found = registry::registry().find_kind(kind);
+  return found != nullptr && found->observer;
+}
+
 std::string producer_kind_hint(std::string_view topic) {
   // Learned from each kind's default-configured component, so the hint follows the models.
   static const std::map<std::string, std::string, std::less<>> kKindOfTopic = [] {

@@ -66,6 +66,8 @@ void validate(const Scenario& scenario, DiagnosticSink& sink);
 // "" when the participant has no component.
 std::string_view component_kind(const Participant& participant);
 std::string_view executable_for_kind(std::string_view kind);
+// Whether the kind watches the run rather than taking part (registry ParticipantKind::observer).
+bool observer_kind(std::string_view kind);
 // The component kind that publishes `topic` (from each kind's declared outputs); "" if none.
 std::string producer_kind_hint(std::string_view topic);
 

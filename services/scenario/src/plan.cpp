@@ -58,6 +58,13 @@ std::vector<std::string> ScenarioPlan::names() const {
   return out;
 }
 
+std::set<std::string> ScenarioPlan::observers() const {
+  std::set<std::string> out;
+  for (const ParticipantPlan& plan : participants)
+    if (plan.observer) out.insert(plan.name);
+  return out;
+}
+
 const ParticipantPlan& ScenarioPlan::participant(std::string_view name) const {
   const std::size_t index = index_of(name);
   if (index < participants.size()) return participants[index];
@@ -174,6 +181,7 @@ ScenarioPlan build_plan(const Scenario& scenario, const SourceMap& locations,
     entry.period_steps = participant.period_steps();
     entry.kind = component_kind(participant);
     entry.executable = executable_for_kind(entry.kind);
+    entry.observer = observer_kind(entry.kind);
     try {
       const PortList ports = ports_at(scenario, locations, file, static_cast<std::size_t>(i));
       entry.inputs = ports.inputs();

@@ -34,25 +34,6 @@ std::string utc_now() {
   return text;
 }
 
-// The equilibrium the plant starts from (MaggyPlant's rule): the lowest stable-in-z height
-// with zero currents, or the stable one nearest the requested height.
-maggy::VerticalEquilibrium choose_equilibrium(const MaggyModel& model,
-                                              const std::optional<double>& near_z_m) {
-  const auto equilibria = maggy::find_vertical_equilibria(model, maggy::SolenoidCurrents{});
-  const maggy::VerticalEquilibrium* best = nullptr;
-  for (const auto& e : equilibria) {
-    if (!e.stable_in_z) continue;
-    if (best == nullptr) best = &e;
-    if (near_z_m && std::abs(e.z_m - *near_z_m) < std::abs(best->z_m - *near_z_m)) best = &e;
-  }
-  if (best == nullptr)
-    throw std::runtime_error(
-        "controller design: no height between the base and 0.5 m where the magnet floats "
-        "stably in z with zero solenoid currents (" +
-        std::to_string(equilibria.size()) + " equilibria, none stable in z)");
-  return *best;
-}
-
 std::vector<std::complex<double>> eigenvalues_of(const Matrix& m) {
   const Eigen::VectorXcd values = m.eigenvalues();
   return {values.data(), values.data() + values.size()};
@@ -106,16 +87,6 @@ void validate(const DesignOptions& o) {
   if (!(e.measurement_std_t >= 0.0) || !std::isfinite(e.measurement_std_t))
     throw std::invalid_argument("controller design: estimator.measurement_std_t must be >= 0");
   field_sensors::validate(o.sensor);
-}
-
-Eigen::VectorXd sensor_field(const MaggyModel& model, const std::vector<Eigen::Vector3d>& sensors,
-                             const MagnetStateVector& state,
-                             const maggy::SolenoidCurrents& currents_a) {
-  Eigen::VectorXd y(3 * static_cast<Eigen::Index>(sensors.size()));
-  for (std::size_t s = 0; s < sensors.size(); ++s)
-    y.segment<3>(3 * static_cast<Eigen::Index>(s)) =
-        model.sources().field_at(sensors[s], currents_a) + model.magnet_field_at(state, sensors[s]);
-  return y;
 }
 
 Discretisation delay_augmented(const Matrix& a, const Matrix& b, std::uint32_t delay) {
@@ -241,7 +212,13 @@ DesignModel build_design_model(const maggy::MaggyParameters& params,
   DesignModel dm;
   dm.sample_period_s = 1.0 / options.sample_rate_hz;
   dm.sensor_positions_m = sensors;
-  dm.equilibrium = choose_equilibrium(model, options.equilibrium_z_m);
+  // A plant with no floating height is a design that failed (exit 1), not a bad option.
+  try {
+    dm.equilibrium =
+        maggy::floating_equilibrium(model, options.equilibrium_z_m, "controller design");
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(error.what());
+  }
   const MagnetStateVector x0 = maggy::rest_state_on_axis(dm.equilibrium.z_m);
   const detail::PlantLinearisation plant =
       detail::linearise_plant(model, x0, maggy::SolenoidCurrents{}, options.steps);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <complex>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "maglev/maggy/signals.hpp"
 
@@ -149,6 +151,23 @@ std::string describe_mode(const Eigen::VectorXcd& v) {
   std::string name = name_range(0);
   if (name.empty()) name = name_range(6);
   return name.empty() ? "none" : name;
+}
+
+VerticalEquilibrium floating_equilibrium(const MaggyModel& model, std::optional<double> near_z_m,
+                                         const std::string& who) {
+  const auto equilibria = find_vertical_equilibria(model, SolenoidCurrents{});
+  const VerticalEquilibrium* best = nullptr;
+  for (const auto& e : equilibria) {
+    if (!e.stable_in_z) continue;
+    if (best == nullptr) best = &e;
+    if (near_z_m && std::abs(e.z_m - *near_z_m) < std::abs(best->z_m - *near_z_m)) best = &e;
+  }
+  if (best == nullptr)
+    throw std::invalid_argument(who +
+                                ": no height between the base and 0.5 m where the magnet "
+                                "floats stably in z with zero solenoid currents (" +
+                                std::to_string(equilibria.size()) + " unstable equilibria)");
+  return *best;
 }
 
 }  // namespace maglev::maggy

@@ -303,4 +303,13 @@ double MaggyModel::lowest_centre_height_m() const {
   return sources_.top_of_base_m() + 0.5 * params_.magnet.length_m;
 }
 
+Eigen::VectorXd sensor_field(const MaggyModel& model, const std::vector<Eigen::Vector3d>& sensors,
+                             const MagnetStateVector& state, const SolenoidCurrents& currents_a) {
+  Eigen::VectorXd y(3 * static_cast<Eigen::Index>(sensors.size()));
+  for (std::size_t s = 0; s < sensors.size(); ++s)
+    y.segment<3>(3 * static_cast<Eigen::Index>(s)) =
+        model.sources().field_at(sensors[s], currents_a) + model.magnet_field_at(state, sensors[s]);
+  return y;
+}
+
 }  // namespace maglev::maggy

@@ -19,21 +19,6 @@ MaggyDisturbanceSchedule disturbance_schedule(const std::vector<ChannelWaveform>
   return MaggyDisturbanceSchedule(disturbances);
 }
 
-VerticalEquilibrium choose_equilibrium(const MaggyModel& model, std::optional<double> near_z_m) {
-  const auto equilibria = find_vertical_equilibria(model, SolenoidCurrents{});
-  const VerticalEquilibrium* best = nullptr;
-  for (const auto& e : equilibria) {
-    if (!e.stable_in_z) continue;
-    if (best == nullptr) best = &e;
-    if (near_z_m && std::abs(e.z_m - *near_z_m) < std::abs(best->z_m - *near_z_m)) best = &e;
-  }
-  if (best == nullptr)
-    throw std::invalid_argument(
-        "maggy plant: no height between the base and 0.5 m where the magnet "
-        "floats stably in z with zero solenoid currents (" +
-        std::to_string(equilibria.size()) + " unstable equilibria)");
-  return *best;
-}
 }  // namespace
 
 MaggyPlant::Ports MaggyPlant::declare_ports(PortList& ports) {
@@ -45,7 +30,7 @@ MaggyPlant::MaggyPlant(MaggyPlantConfig config)
     : config_(std::move(config)),
       model_(config_.params, config_.options),
       schedule_(disturbance_schedule(config_.disturbances)),
-      equilibrium_(choose_equilibrium(model_, config_.equilibrium_z_m)),
+      equilibrium_(floating_equilibrium(model_, config_.equilibrium_z_m, "maggy plant")),
       state_(rest_state_on_axis(equilibrium_.z_m)),
       port_(declare_ports(mutable_ports())) {
   if (config_.substeps < 1) throw std::invalid_argument("maggy plant: substeps must be >= 1");
@@ -74,12 +59,11 @@ void MaggyPlant::output(const StepContext&, const InputFrame&, OutputFrame& out)
   truth.solenoid_current_a = held_currents_;
   const auto& sensors = config_.params.field_sensor_positions_m;
   truth.field_sensor_count = static_cast<std::uint32_t>(sensors.size());
-  for (std::size_t s = 0; s < sensors.size(); ++s) {
-    // Every source: base magnets and solenoids (currents held) and the levitating magnet.
-    const Eigen::Vector3d b = model_.sources().field_at(sensors[s], held_currents_) +
-                              model_.magnet_field_at(state_, sensors[s]);
-    truth.field_t[s] = {b.x(), b.y(), b.z()};
-  }
+  // Every source: base magnets and solenoids (currents held) and the levitating magnet.
+  const Eigen::VectorXd b = sensor_field(model_, sensors, state_, held_currents_);
+  for (std::size_t s = 0; s < sensors.size(); ++s)
+    for (std::size_t axis = 0; axis < 3; ++axis)
+      truth.field_t[s][axis] = b(static_cast<Eigen::Index>(3 * s + axis));
   out.set(port_.truth_out, truth);
 }
 

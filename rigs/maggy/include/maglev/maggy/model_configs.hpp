@@ -9,6 +9,7 @@
 #include "maglev/hbridge/hbridge_amplifier.hpp"
 #include "maglev/maggy/maggy_plant.hpp"
 #include "maglev/maggy_controller/maggy_controller.hpp"
+#include "maglev/maggy_shadow/maggy_shadow.hpp"
 #include "maglev/rig/rig_bridge_config.hpp"
 #include "scenario.pb.h"
 
@@ -22,6 +23,9 @@ field_sensors::FieldSensorArrayConfig to_field_sensor_array_config(
     const scenario::FieldSensors& sensors, std::uint64_t scenario_seed,
     std::string_view participant_name);
 hbridge::HBridgeAmplifierConfig to_hbridge_config(const scenario::HBridgeAmplifier& amplifier);
+// The shadow plant: its model as a plant's (initial offset and disturbances are refused by its
+// checks), its drivers as an amplifier channel.
+maggy_shadow::MaggyShadowConfig to_maggy_shadow_config(const scenario::MaggyShadow& shadow);
 // The controller's estimator, which decides its ports (no design file read).
 maggy_controller::EstimatorMode estimator_mode(const scenario::MaggyController& controller);
 // Reads the design file (throws std::invalid_argument when it is missing or malformed). An

@@ -39,6 +39,27 @@ struct FieldReadings {
   std::uint32_t sensor_count = 0;
 };
 
+namespace shadow_status {
+inline constexpr std::uint32_t kPulledBack = 1;  // the shadow's pose was pulled toward the rig's
+inline constexpr std::uint32_t kReset = 2;       // it had left the model's range: restarted
+// No prediction yet (the first sample, the first after a reset): the pose is taken whole from
+// this sample's readings, and the residuals are 0.
+inline constexpr std::uint32_t kStarting = 4;
+}  // namespace shadow_status
+
+// A shadow plant's prediction of the field readings beside a run, and the residuals.
+struct FieldPrediction {
+  static constexpr std::string_view kSignalName = "FieldPrediction";
+  std::array<Vec3, kFieldSensors> predicted_t{};  // before this step's pull-back
+  // Measured − predicted (T); 0 where the reading has no fresh value (status below).
+  std::array<Vec3, kFieldSensors> residual_t{};
+  std::array<std::uint32_t, kFieldSensors> status{};  // the measured readings' field_status
+  std::uint32_t sensor_count = 0;
+  std::uint32_t flags = 0;  // shadow_status
+  Vec3 position_m{};        // the shadow magnet's pose after this step's pull-back
+  Vec3 euler_rad{};
+};
+
 inline constexpr std::int16_t kPwmFullScale = 4096;  // signed 12-bit duty: −4096 … 4096
 
 namespace pwm_status {

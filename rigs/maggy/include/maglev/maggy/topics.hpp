@@ -8,4 +8,6 @@ inline constexpr const char* kMaggyPwm = "maggy/pwm_command";  // the controller
 inline constexpr const char* kMaggyCurrent = "maggy/solenoid_current";
 // The duties the rig's firmware reports as applied (published by the rig bridge).
 inline constexpr const char* kMaggyPwmApplied = "maggy/pwm_applied";
+// A shadow plant's predicted field readings and residuals (maggy_shadow).
+inline constexpr const char* kMaggyShadow = "maggy/shadow";
 }  // namespace maglev::topics

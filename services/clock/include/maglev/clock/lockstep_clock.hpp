@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ namespace maglev::clock {
 struct ClockOptions {
   deployment::DdsSettings dds;
   std::vector<std::string> participants;  // every name the scenario lists
+  std::set<std::string> observers;        // beside the run: left out of the run's digest
   std::int64_t base_step_ns = 0;
   std::int64_t final_step = 0;
   std::uint32_t window_steps = 64;

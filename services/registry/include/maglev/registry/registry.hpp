@@ -54,6 +54,9 @@ struct ParticipantKind {
                      ConfigCheck& check)>
       check;
   bool one_per_run = false;  // e.g. a rig bridge: one rig drives a run's steps
+  // Watches the run rather than taking part (a shadow plant): what it publishes is recorded
+  // and summarised, but its digest is left out of the run's, which adding one must not change.
+  bool observer = false;
 };
 
 // Formats one section of the run summary's metrics (metrics[name]) as text lines.

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,6 +22,7 @@ struct ParticipantPlan {
   std::uint32_t period_steps = 1;
   std::string kind;        // the component field: bogie_plant, gap_sensors, ...
   std::string executable;  // maglev-plant | maglev-sensors | maglev-amplifier | maglev-controller
+  bool observer = false;   // beside the run (a shadow plant): not in the run's digest
   std::vector<maglev::PortDecl> inputs;
   std::vector<maglev::PortDecl> outputs;
 };
@@ -42,6 +44,8 @@ struct ScenarioPlan {
   std::size_t index_of(std::string_view name) const;
   // Every participant's name, in scenario order.
   std::vector<std::string> names() const;
+  // The observers' names: participants whose digests the run's leaves out.
+  std::set<std::string> observers() const;
 };
 
 // A participant's (or a process group's) name: non-empty, letters, digits, '_' and '-' only.

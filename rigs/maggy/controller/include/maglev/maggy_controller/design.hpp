@@ -121,13 +121,8 @@ DesignModel build_design_model(const maggy::MaggyParameters& params,
                                const maggy::MaggyModelOptions& model_options,
                                const DesignOptions& options);
 
-// The measurement model y(η, i) = Σ_sources B(p_s; i) + B_magnet(p_s; η) at every sensor,
-// stacked [B_x, B_y, B_z] per sensor (T): the plant library's FieldSources and
-// MaggyModel::magnet_field_at, as the simulated plant computes it.
-Eigen::VectorXd sensor_field(const maggy::MaggyModel& model,
-                             const std::vector<Eigen::Vector3d>& sensors,
-                             const maggy::MagnetStateVector& state,
-                             const maggy::SolenoidCurrents& currents_a);
+// The measurement model y(η, i): maggy::sensor_field (maggy_model.hpp), found by ADL.
+using maggy::sensor_field;
 
 struct DesignProvenance {
   std::string parameter_set;

@@ -3,6 +3,7 @@
 // linearisation η̇ ≈ A·δη + B·δu, y = C·δη about one, and the Earnshaw check.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,12 @@ Eigen::Matrix3d force_position_jacobian(const MaggyModel& model, const MagnetSta
 
 // Names of the coordinates an eigenvector moves most (e.g. "x+pitch", "z", "yaw").
 std::string describe_mode(const Eigen::VectorXcd& eigenvector);
+
+// The equilibrium a plant starts from: the lowest stable-in-z height with zero currents, or
+// the stable one nearest `near_z_m`. std::invalid_argument when there is none; `who` starts
+// its message ("maggy plant").
+VerticalEquilibrium floating_equilibrium(const MaggyModel& model, std::optional<double> near_z_m,
+                                         const std::string& who);
 
 // State of the magnet at rest, level, on the axis at height z.
 MagnetStateVector rest_state_on_axis(double z_m);

@@ -150,4 +150,10 @@ class MaggyModel {
   mutable std::vector<double> loop_currents_;
 };
 
+// The measurement model y(η, i) = Σ_sources B(p_s; i) + B_magnet(p_s; η) at every sensor
+// position p_s, stacked [B_x, B_y, B_z] per sensor (T): what the simulated plant publishes as
+// the true field, the controller design linearises and the shadow plant predicts.
+Eigen::VectorXd sensor_field(const MaggyModel& model, const std::vector<Eigen::Vector3d>& sensors,
+                             const MagnetStateVector& state, const SolenoidCurrents& currents_a);
+
 }  // namespace maglev::maggy

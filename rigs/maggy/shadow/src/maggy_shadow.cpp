@@ -1,0 +1,153 @@
+#include "maglev/maggy_shadow/maggy_shadow.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "maglev/maggy/equilibrium.hpp"
+#include "maglev/maggy/topics.hpp"
+#include "maglev/maggy_shadow/pose_fit.hpp"
+
+namespace maglev::maggy_shadow {
+
+namespace {
+
+using maggy::MagnetStateVector;
+
+std::array<hbridge::HBridgeChannel, kSolenoids> make_channels(
+    const hbridge::HBridgeChannelParameters& p) {
+  return {hbridge::HBridgeChannel(p), hbridge::HBridgeChannel(p), hbridge::HBridgeChannel(p),
+          hbridge::HBridgeChannel(p)};
+}
+
+bool fresh(std::uint32_t status) {
+  return (status & (field_status::kDropout | field_status::kSaturated)) == 0;
+}
+
+std::size_t sensors_of(const FieldReadings& readings, std::size_t model_sensors) {
+  return std::min<std::size_t>({readings.sensor_count, model_sensors, kFieldSensors});
+}
+
+}  // namespace
+
+MaggyShadow::Ports MaggyShadow::declare_ports(PortList& ports) {
+  return {ports.input<PwmDuties>(topics::kMaggyPwmApplied, Feedthrough::kNone),
+          ports.input<FieldReadings>(topics::kMaggyField, Feedthrough::kDirect),
+          ports.output<FieldPrediction>(topics::kMaggyShadow)};
+}
+
+MaggyShadow::MaggyShadow(MaggyShadowConfig config)
+    : config_(std::move(config)),
+      model_(config_.params, config_.options),
+      channels_(make_channels(config_.channel)),
+      state_(maggy::rest_state_on_axis(
+          maggy::floating_equilibrium(model_, config_.equilibrium_z_m, "maggy shadow").z_m)),
+      rest_(state_),
+      port_(declare_ports(mutable_ports())) {
+  if (config_.substeps < 1) throw std::invalid_argument("maggy shadow: substeps must be >= 1");
+  const PullBack& p = config_.pull_back;
+  if (!(p.position_gain > 0.0 && p.position_gain <= 1.0))
+    throw std::invalid_argument("maggy shadow: pull_back.position_gain must be in (0, 1]");
+  if (!(p.velocity_gain >= 0.0 && p.velocity_gain < 2.0))
+    throw std::invalid_argument("maggy shadow: pull_back.velocity_gain must be in [0, 2)");
+  if (p.iterations < 1)
+    throw std::invalid_argument("maggy shadow: pull_back.iterations must be >= 1");
+  if (config_.params.field_sensor_positions_m.size() > kFieldSensors)
+    throw std::invalid_argument("maggy shadow: at most " + std::to_string(kFieldSensors) +
+                                " field sensors");
+}
+
+void MaggyShadow::output(const StepContext&, const InputFrame& in, OutputFrame& out) {
+  const FieldReadings& measured = in.get(port_.field_in);
+  const auto& sensors = config_.params.field_sensor_positions_m;
+  // The prediction of this step's readings: the shadow's state with the currents held over the
+  // previous step, as the simulated plant (and the emulator) publish the field.
+  const Eigen::VectorXd predicted = maggy::sensor_field(model_, sensors, state_, held_currents_);
+  FieldPrediction p;
+  p.sensor_count = static_cast<std::uint32_t>(sensors_of(measured, sensors.size()));
+  for (std::size_t s = 0; s < p.sensor_count; ++s) {
+    p.status[s] = measured.status[s];
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      p.predicted_t[s][axis] = predicted(static_cast<Eigen::Index>(3 * s + axis));
+      if (fresh(measured.status[s]) && !fit_whole_)
+        p.residual_t[s][axis] = measured.field_t[s][axis] - p.predicted_t[s][axis];
+    }
+  }
+  p.flags = (pulls_back() ? shadow_status::kPulledBack : 0u) |
+            (restarted_ ? shadow_status::kReset : 0u) |
+            (fit_whole_ ? shadow_status::kStarting : 0u);
+  // The pose the prediction is of (before this step's pull-back).
+  for (std::size_t i = 0; i < 3; ++i) {
+    p.position_m[i] = state_.x(static_cast<Eigen::Index>(i));
+    p.euler_rad[i] = state_.x(static_cast<Eigen::Index>(3 + i));
+  }
+  out.set(port_.prediction_out, p);
+}
+
+std::optional<Pose> MaggyShadow::fitted_pose(const FieldReadings& measured) const {
+  const auto& sensors = config_.params.field_sensor_positions_m;
+  const std::size_t count = sensors_of(measured, sensors.size());
+  std::vector<Eigen::Vector3d> positions(sensors.begin(),
+                                         sensors.begin() + static_cast<std::ptrdiff_t>(count));
+  Eigen::VectorXd readings(3 * static_cast<Eigen::Index>(count));
+  std::vector<bool> used(count);
+  int fresh_sensors = 0;
+  for (std::size_t s = 0; s < count; ++s) {
+    used[s] = fresh(measured.status[s]);
+    fresh_sensors += used[s] ? 1 : 0;
+    for (std::size_t axis = 0; axis < 3; ++axis)
+      readings(static_cast<Eigen::Index>(3 * s + axis)) = measured.field_t[s][axis];
+  }
+  if (fresh_sensors < 2) return std::nullopt;
+  return fit_pose(model_, positions, readings, used, held_currents_, state_,
+                  config_.pull_back.iterations)
+      .pose;
+}
+
+bool MaggyShadow::pulls_back() const {
+  const std::uint32_t every = config_.pull_back.every_steps;
+  return fit_whole_ || (every > 0 && samples_ % every == 0);
+}
+
+// α–β nudging toward the fitted pose; the first sample (and the first after a restart) takes
+// the fit whole, at rest.
+void MaggyShadow::pull_back(const FieldReadings& measured, double period_s) {
+  const auto fit = fitted_pose(measured);
+  if (!fit) return;
+  if (fit_whole_) {
+    state_.x.head<kPoseDof>() = *fit;
+    fit_whole_ = false;
+    return;
+  }
+  const Pose error = *fit - state_.x.head<kPoseDof>();
+  const double interval_s = static_cast<double>(config_.pull_back.every_steps) * period_s;
+  state_.x.head<kPoseDof>() += config_.pull_back.position_gain * error;
+  state_.x.segment<kPoseDof>(MagnetStateVector::kVx) +=
+      config_.pull_back.velocity_gain * error / interval_s;
+}
+
+bool MaggyShadow::in_range() const {
+  if (!state_.x.allFinite()) return false;
+  if (model_.lowest_point_m(state_) < model_.sources().top_of_base_m()) return false;
+  return std::hypot(state_.px(), state_.py()) < 0.05 && state_.pz() < 0.5;
+}
+
+void MaggyShadow::advance(const StepContext& ctx, const InputFrame& in) {
+  if (pulls_back()) pull_back(in.get(port_.field_in), ctx.period_s());
+  const PwmDuties& duties = in.get(port_.duty_in);
+  // The H-bridges over the step, then the magnet under their mean currents (MaggyPlant's rule).
+  for (std::size_t i = 0; i < kSolenoids; ++i)
+    held_currents_[i] = channels_[i].step(duties.duty[i], ctx.period_s()).mean_current_a;
+  state_.x = model_.advance(state_.x, held_currents_, ctx.period_s(), config_.substeps);
+  ++samples_;
+  restarted_ = !in_range();
+  if (!restarted_) return;
+  // Out of the model's range: start again from the rest state; the next sample's readings
+  // then pull it back whole (as the first sample's do).
+  state_ = rest_;
+  fit_whole_ = true;
+  ++resets_;
+}
+
+}  // namespace maglev::maggy_shadow
