@@ -7,5 +7,5 @@ target_link_libraries(maglev-bench-rig PRIVATE maglev_bench_support maglev_launc
 target_compile_definitions(maglev-bench-rig PRIVATE MAGLEV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 maglev_warnings(maglev-bench-rig)
 # Real time: alone, like the rig's integration tests.
-add_test(NAME bench_rig_smoke COMMAND maglev-bench-rig --smoke --domain 213)
+add_test(NAME bench_rig_smoke COMMAND maglev-bench-rig --smoke --shadow --domain 213)
 set_tests_properties(bench_rig_smoke PROPERTIES LABELS bench TIMEOUT 300 RUN_SERIAL TRUE)

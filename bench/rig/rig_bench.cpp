@@ -2,7 +2,8 @@
 // that answers it leaving on the line (bridge → DDS → controller → DDS → bridge), with
 // maglev-rig-emulator standing in for the rig. docs/benchmarks.md, "Rig in the loop".
 //
-//   maglev-bench-rig [--cycles N] [--record] [--security] [--json FILE] [--domain N] [--smoke]
+//   maglev-bench-rig [--cycles N] [--record] [--security] [--shadow] [--json FILE] [--domain N]
+//                    [--smoke]
 //                    [--cpus NAME=LIST]... [--rt-priority NAME=P]...
 //   (--security: a lab made for the run, every process authenticated, commands encrypted)
 //
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
     bool smoke = false;
     bool record = false;
     bool security = false;
+    bool shadow = false;
     std::vector<std::string> cpus, rt_priorities;
     CLI::App app(
         "Latency from a rig record arriving on the serial line to the command packet that "
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
     runtime::add_flag(app, "--record", record, "with the recorder");
     runtime::add_flag(app, "--security", security,
                       "a lab made for the run: every process authenticated, commands encrypted");
+    runtime::add_flag(app, "--shadow", shadow,
+                      "with a shadow plant beside the rig (scenarios/maggy_rig_emulated_shadow)");
     app.add_option("--json", json_path, "write the figures here")->type_name("FILE");
     runtime::add_integer(app, "--domain", domain_option, 0, 232, "DDS domain (default 78)");
     runtime::add_flag(app, "--smoke", smoke, "a short run (the test suite's)");
@@ -93,8 +97,9 @@ int main(int argc, char** argv) {
                                         "1000", "--out", design});
 
     // The controller commands once per 1 ms burst (period 5 of 200 µs): a cycle is 1 ms.
-    std::string text =
-        bench::read_text(std::string(MAGLEV_SOURCE_DIR) + "/scenarios/maggy_rig_emulated.pbtxt");
+    std::string text = bench::read_text(std::string(MAGLEV_SOURCE_DIR) +
+                                        (shadow ? "/scenarios/maggy_rig_emulated_shadow.pbtxt"
+                                                : "/scenarios/maggy_rig_emulated.pbtxt"));
     text = bench::replace_field(text, "duration_s",
                                 fmt::format("{}", static_cast<double>(cycles) * 1e-3));
     text = bench::replace_field(text, "device", "\"" + link + "\"");
@@ -155,9 +160,10 @@ int main(int argc, char** argv) {
     const auto& rig = summary["metrics"]["rig"].begin().value();
     const auto& parts = rig["command_latency_parts"];
     std::printf(
-        "maglev-bench-rig: %lld command cycles against maglev-rig-emulator (%u cores)%s%s\n",
+        "maglev-bench-rig: %lld command cycles against maglev-rig-emulator (%u cores)%s%s%s\n",
         static_cast<long long>(cycles), std::thread::hardware_concurrency(),
-        record ? ", recorder on" : "", security ? ", DDS-Security on" : "");
+        record ? ", recorder on" : "", security ? ", DDS-Security on" : "",
+        shadow ? ", shadow plant on" : "");
     print_latency("record in -> command packet out", rig["command_latency"]);
     print_latency("  record in -> its field sample written", parts["record_to_field_written"]);
     print_latency("  field written -> command received",
@@ -181,6 +187,14 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(rig["commands"].get<std::uint64_t>()),
         static_cast<unsigned long long>(rig["clamped_commands"].get<std::uint64_t>()),
         static_cast<unsigned long long>(rig["command_timeouts"].get<std::uint64_t>()));
+    if (summary["metrics"].contains("shadow")) {
+      const auto& residuals = summary["metrics"]["shadow"];
+      std::printf(
+          "  shadow: residual RMS %.4f mT over %llu predicted samples, %llu resets\n",
+          residuals["rms"].get<double>() * 1e3,
+          static_cast<unsigned long long>(residuals["predicted_samples"].get<std::uint64_t>()),
+          static_cast<unsigned long long>(residuals["resets"].get<std::uint64_t>()));
+    }
     if (const auto& path = json_path) {
       std::ofstream(*path) << nlohmann::json{{"cycles", cycles},
                                              {"rig", rig},

@@ -63,6 +63,79 @@ TEST(Maggy, HoversFromATwoMillimetreOffsetDistributedAndFused) {
   EXPECT_EQ(nlohmann::json::parse(s.out)["digest"], distributed["digest"]);
 }
 
+// The shadow plant beside a simulated run (issue 15) watches and changes nothing: the run's
+// digest is maggy_hover's, fused and distributed. Its model is the plant's own, so what is
+// left in its residuals is the sensors' noise (0.1 mT RMS) and quantisation (12 bits over
+// ±160 mT: 0.023 mT RMS), plus the pull-back's share of that noise: 0.114–0.120 mT measured.
+TEST(Shadow, AShadowChangesNoDigestAndItsResidualsAreTheSensorNoise) {
+  TempDir dir;
+  const auto design = dir.path("hover.design.json");
+  const auto variant = [&](const std::string& name) {
+    return dir.write(
+        name + ".pbtxt",
+        scenario_variant(source_dir() / "scenarios" / (name + ".pbtxt"),
+                         {{"design_file", "\"" + design.string() + "\""}, {"duration_s", "0.5"}}));
+  };
+  const auto hover = variant("maggy_hover");
+  const auto shadowed = variant("maggy_hover_shadow");
+  const auto d = run_command({bin("maglev-design"), "--scenario", hover.string()}, seconds(120));
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const auto fused = [&](const std::filesystem::path& file, const std::string& out) {
+    const auto r = run_command(
+        {bin("maglev-run"), file.string(), "--fused", "--summary-json", dir.path(out).string()},
+        seconds(120));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_json(dir.path(out));
+  };
+  const auto without = fused(hover, "a.json");
+  const auto with = fused(shadowed, "b.json");
+  EXPECT_EQ(with["digest"], without["digest"]);
+  EXPECT_EQ(with["metrics"]["magnet"], without["metrics"]["magnet"]);
+  EXPECT_EQ(with["participants"]["shadow"]["samples"], 2500);
+  const auto& shadow = with["metrics"]["shadow"];
+  EXPECT_EQ(shadow["predicted_samples"], 2499);  // all but the first, which starts it
+  EXPECT_EQ(shadow["pull_backs"], 500);
+  EXPECT_EQ(shadow["resets"], 0);
+  ASSERT_EQ(shadow["sensors"].size(), 3u);
+  for (const auto& sensor : shadow["sensors"])
+    for (const char* axis : {"x", "y", "z"}) {
+      EXPECT_GT(sensor[axis]["rms"].get<double>(), 0.09e-3) << sensor;
+      EXPECT_LT(sensor[axis]["rms"].get<double>(), 0.15e-3) << sensor;
+    }
+  const auto r = run_command(
+      {bin("maglev-run"), shadowed.string(), "--domain", std::to_string(test_domain(55)),
+       "--record", dir.path("shadow.mcap").string(), "--summary-json", dir.path("c.json").string()},
+      seconds(180));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto distributed = read_json(dir.path("c.json"));
+  EXPECT_EQ(distributed["digest"], without["digest"]);
+  EXPECT_EQ(distributed["metrics"]["shadow"], shadow);
+  EXPECT_NE(r.out.find("shadow: residual RMS"), std::string::npos) << r.out;
+  const auto info = run_command(
+      {bin("maglev-rec"), "info", dir.path("shadow.mcap").string(), "--json"}, seconds(60));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("maggy/shadow"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("maglev::maggy::FieldPrediction"), std::string::npos) << info.out;
+}
+
+// A shadow takes its pose from the readings: a scenario that gives it one is told so, at the
+// line.
+TEST(Shadow, AShadowWithAStartingPoseIsRefusedAtItsLine) {
+  TempDir dir;
+  std::ifstream in(source_dir() / "scenarios" / "maggy_hover_shadow.pbtxt");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string anchor = "      points: 100\n    }\n    channel {";
+  const auto at = text.rfind(anchor);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + std::string("      points: 100\n").size(), "      initial { x_m: 0.001 }\n");
+  const auto file = dir.write("bad.pbtxt", text);
+  const auto r = run_command({bin("maglev-run"), file.string(), "--fused"}, seconds(60));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("bad.pbtxt:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("maggy_shadow.model.initial"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fitted to the first readings"), std::string::npos) << r.err;
+}
+
 // The identification run: the excitation moves the magnet (mostly in z: the lateral loop
 // rejects it), which stays levitated, and the run is the same fused and distributed (the PRBS
 // is a function of the sample and the seed).

@@ -677,5 +677,46 @@ TEST(Rig, ARemappedRigRunsOnTheTopicsTheScenarioBoundItsPortsTo) {
   EXPECT_EQ(report["packets"]["malformed"], 0);
 }
 
+// A shadow beside the emulated rig (issue 15): against an emulator that is the model the
+// residuals are the sensors' noise (0.115 mT RMS measured); against one whose physics differ
+// (polarisation −3 %, a sensor offset of 0.2 mT, coil R +10 %:
+// scenarios/maggy_rig_perturbed_physics.json) they grow (0.188 mT measured), so the shadow
+// sees a rig that is not its model. Both runs hold the magnet; the shadow is never reset.
+TEST(Rig, AShadowBesideTheEmulatedRigSeesARigThatIsNotItsModel) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  const auto residual_rms = [&](std::vector<std::string> emulator_options, int domain) {
+    Emulator emulator(dir, std::move(emulator_options));
+    const auto rig =
+        dir.write("shadow.pbtxt",
+                  scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated_shadow.pbtxt",
+                                   {{"duration_s", "2"},
+                                    {"device", "\"" + emulator.link() + "\""},
+                                    {"design_file", "\"" + design.string() + "\""}}));
+    const auto r = run_command(
+        {bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(domain)),
+         "--summary-json", dir.path("shadow.json").string()},
+        seconds(120));
+    const auto report = emulator.stop();
+    if (r.exit_code != 0 && too_busy(report)) return std::optional<double>();
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    if (r.exit_code != 0) return std::optional<double>();
+    const auto summary = read_json(dir.path("shadow.json"));
+    const auto& shadow = summary["metrics"]["shadow"];
+    EXPECT_EQ(shadow["resets"], 0) << shadow;
+    EXPECT_GT(shadow["predicted_samples"].get<std::uint64_t>(), 9000u) << shadow;
+    return std::optional<double>(shadow["rms"].get<double>());
+  };
+  const auto model = residual_rms({}, 56);
+  const auto other = residual_rms(
+      {"--physics", (source_dir() / "scenarios" / "maggy_rig_perturbed_physics.json").string()},
+      57);
+  if (!model || !other) GTEST_SKIP() << "the machine was too busy for a real-time rig run";
+  EXPECT_GT(*model, 0.09e-3);
+  EXPECT_LT(*model, 0.14e-3);
+  EXPECT_GT(*other, 1.3 * *model) << "model " << *model << " T, perturbed rig " << *other << " T";
+}
+
 }  // namespace
 }  // namespace maglev::testing

@@ -124,6 +124,10 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
                               std::string(program) +
                               " does not run (see maglev-run --print-commands)");
   const auto lockstep = scenario::effective_lockstep(loaded.scenario);
+  // An observer (a shadow plant) beside a real-time run must not take the loop's CPU: it runs
+  // at nice 19, before its DDS threads exist (they inherit it), and skips the steps it falls
+  // too far behind on. In lockstep every participant paces the run: it keeps its priority.
+  if (me.observer && lockstep.real_time) runtime::run_in_background();
 
   runtime::HostOptions host;
   host.name = name;
@@ -135,6 +139,7 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
     host.expected_readers.push_back(layout.outside_readers(output.topic, name));
   set_lockstep(host, lockstep, settings);
   host.engine.skip_missing_steps = lockstep.real_time;
+  host.best_effort_inputs = me.observer && lockstep.real_time;
 
   auto component = scenario::make_component(loaded, name, scenario::Hosting::kOwnProcess);
   spdlog::debug("{} ({}) on domain {}, run {}, period {} steps", name, me.kind,

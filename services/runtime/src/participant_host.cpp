@@ -176,9 +176,10 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
     listeners_.push_back(std::make_unique<InputListener>(*this, j, codec));
     readers_.emplace_back(
         inputs[j].topic,
-        dds_->create_reader(dds_->topic(inputs[j].topic, codec.make_type_support()),
-                            kDataReaderProfile, listeners_.back().get(),
-                            StatusMask::data_available()));
+        dds_->create_reader(
+            dds_->topic(inputs[j].topic, codec.make_type_support()),
+            options_.best_effort_inputs ? kObserverReaderProfile : kDataReaderProfile,
+            listeners_.back().get(), StatusMask::data_available()));
   }
   if (!component_.outputs().empty()) {
     batches_ = make_sample_batch_writer(*dds_, options_.name, options_.dds.run_id,

@@ -2,6 +2,7 @@
 
 #include <sched.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
 #include <cerrno>
 #include <cstring>
@@ -60,6 +61,12 @@ void apply_scheduling(const Scheduling& scheduling) {
     spdlog::debug("scheduling: {} CPU(s), {}", scheduling.cpus.size(),
                   scheduling.rt_priority ? "SCHED_FIFO " + std::to_string(*scheduling.rt_priority)
                                          : std::string("normal priority"));
+}
+
+void run_in_background() {
+  // On Linux this is the calling thread's nice value, which threads made later inherit.
+  if (::setpriority(PRIO_PROCESS, 0, 19) != 0)
+    spdlog::warn("could not lower this process to nice 19 ({})", std::strerror(errno));
 }
 
 }  // namespace maglev::runtime

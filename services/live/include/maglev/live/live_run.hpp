@@ -21,11 +21,12 @@
 #include "maglev/deployment/dds_settings.hpp"
 #include "maglev/live/hub.hpp"
 #include "maglev/recording/recording_writer.hpp"
+#include "maglev/runtime/dds_context.hpp"
 
 namespace maglev::live {
 
 inline constexpr const char* kRunStateTopic = "maglev/live/run";
-inline constexpr const char* kObserverReaderProfile = "maglev_observer_reader";
+using runtime::kObserverReaderProfile;
 inline constexpr const char* kObserverControlReaderProfile = "maglev_observer_control_reader";
 
 // The JSON Schema of the run-state channel's messages.

@@ -34,6 +34,8 @@ using topics::kGrantTopic;
 using topics::status_topic;  // each participant reports on a topic of its own
 inline constexpr const char* kDataWriterProfile = "maglev_data_writer";
 inline constexpr const char* kDataReaderProfile = "maglev_data_reader";
+// Best effort: a writer never waits for, repairs for or keeps anything for such a reader.
+inline constexpr const char* kObserverReaderProfile = "maglev_observer_reader";
 inline constexpr const char* kControlWriterProfile = "maglev_control_writer";
 inline constexpr const char* kControlReaderProfile = "maglev_control_reader";
 

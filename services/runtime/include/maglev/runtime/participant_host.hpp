@@ -38,6 +38,9 @@ struct HostOptions {
   // Publish the batches for a live viewer too (maglev-run --live); nobody is waited for.
   bool live_batches = false;
   bool real_time = false;  // steps paced by the wall clock; missing samples skipped, counted
+  // Beside a real-time run (a shadow plant): its inputs are read best effort, so the loop's
+  // writers neither repair nor wait for it; a sample it misses is a step it skips.
+  bool best_effort_inputs = false;
 };
 
 // Exit codes of participant processes (and of the clock).

@@ -22,4 +22,9 @@ std::vector<int> parse_cpu_list(const std::string& text);
 // priority without CAP_SYS_NICE.
 void apply_scheduling(const Scheduling& scheduling);
 
+// The lowest CFS priority (nice 19) for this thread and every thread it starts after: for a
+// process beside a real-time loop (a shadow plant), which then takes only the CPU the loop
+// leaves. A failure is logged, not thrown: it is an economy, not a condition of the run.
+void run_in_background();
+
 }  // namespace maglev::runtime
