@@ -1,6 +1,6 @@
 # The Maggy shadow plant (issue 15): the magnet's model, its H-bridges and noise-free field
 # sensors beside a run, predicting the readings and pulled back toward the rig's pose; a pure
-# library (no DDS) and its unit tests. docs/model-against-rig.md.
+# library (no DDS) and its unit tests. README "Model against rig".
 file(GLOB maggy_shadow_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(maglev_maggy_shadow STATIC ${maggy_shadow_sources})
 target_include_directories(maglev_maggy_shadow PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
