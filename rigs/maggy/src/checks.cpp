@@ -189,6 +189,17 @@ void check_maggy_shadow_kind(const MaggyShadow& shadow, const registry::KindCont
   if (!(p.velocity_gain() >= 0.0 && p.velocity_gain() < 2.0))
     check.error(join_path(key, "velocity_gain"), "expected [0, 2)" + got(p.velocity_gain()));
   check.int_in_range(key, "iterations", p.iterations(), 1, 100);
+  if (shadow.has_magnet_polarisation_t())
+    check.positive(context.key, "magnet_polarisation_t", shadow.magnet_polarisation_t());
+  for (int i = 0; i < shadow.sensor_size(); ++i) {
+    const auto& sensor = shadow.sensor(i);
+    const std::string sensor_key = join_path(context.key, "sensor[" + std::to_string(i) + "]");
+    check.int_in_range(sensor_key, "index", sensor.index(), 1, kFieldSensors);
+    check.finite(sensor_key, "offset_x_t", sensor.offset_x_t());
+    check.finite(sensor_key, "offset_y_t", sensor.offset_y_t());
+    check.finite(sensor_key, "offset_z_t", sensor.offset_z_t());
+    check.positive(sensor_key, "gain", sensor.gain());
+  }
 }
 
 void check_maggy_controller_kind(const MaggyController& c, const registry::KindContext& context,

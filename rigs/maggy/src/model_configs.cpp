@@ -89,6 +89,14 @@ maggy_shadow::MaggyShadowConfig to_maggy_shadow_config(const MaggyShadow& shadow
   config.substeps = plant.substeps;
   config.equilibrium_z_m = plant.equilibrium_z_m;
   config.channel = to_hbridge_channel(shadow.channel());
+  if (shadow.has_magnet_polarisation_t())
+    config.params.magnet.polarisation_t = shadow.magnet_polarisation_t();
+  for (const MaggySensorCalibration& sensor : shadow.sensor()) {
+    if (sensor.index() < 1 || sensor.index() > kFieldSensors) continue;  // refused by its checks
+    auto& c = config.sensors[sensor.index() - 1];
+    c.offset_t = {sensor.offset_x_t(), sensor.offset_y_t(), sensor.offset_z_t()};
+    c.gain = sensor.gain();
+  }
   const MaggyPullBack& p = shadow.pull_back();
   config.pull_back = {p.every_steps(), p.position_gain(), p.velocity_gain(),
                       static_cast<int>(p.iterations())};

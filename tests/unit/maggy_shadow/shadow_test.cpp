@@ -141,5 +141,32 @@ TEST(MaggyShadow, APullBackKeepsADifferentModelNearWhereAnOpenLoopShadowDriftsOf
   EXPECT_EQ(without.pulled_back, 1u);  // only the first sample's whole fit
 }
 
+// Readings with too few fresh sensors give no pose: the shadow waits for the next ones, says
+// it did not pull back, and keeps every residual at 0 until it has started.
+TEST(MaggyShadow, WithoutTwoFreshSensorsItWaitsToStart) {
+  maggy::MaggyPlant plant(offset_plant());
+  MaggyShadow shadow({});
+  const Signal duties = PwmDuties{};
+  const StepContext first{0, 0, kPeriodNs};
+  const auto& truth = output_of(plant, {}, first).get<MagnetTruth>();
+  FieldReadings readings;
+  readings.sensor_count = 3;
+  readings.field_t = truth.field_t;
+  readings.status = {0, field_status::kDropout, field_status::kSaturated};
+  const Signal stale = readings;
+  const std::array<const Signal*, 2> stale_in{&duties, &stale};
+  const auto p0 = output_of(shadow, stale_in, first).get<FieldPrediction>();
+  EXPECT_EQ(p0.flags, shadow_status::kStarting);
+  for (const auto& sensor : p0.residual_t)
+    for (double e : sensor) EXPECT_EQ(e, 0.0);
+  shadow.advance(first, InputFrame(stale_in));
+  readings.status = {0, 0, field_status::kDropout};
+  const Signal fresh = readings;
+  const std::array<const Signal*, 2> fresh_in{&duties, &fresh};
+  const StepContext second{1, kPeriodNs, kPeriodNs};
+  const auto p1 = output_of(shadow, fresh_in, second).get<FieldPrediction>();
+  EXPECT_EQ(p1.flags, shadow_status::kStarting | shadow_status::kPulledBack);
+}
+
 }  // namespace
 }  // namespace maglev::maggy_shadow

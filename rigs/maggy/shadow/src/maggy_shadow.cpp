@@ -29,6 +29,14 @@ std::size_t sensors_of(const FieldReadings& readings, std::size_t model_sensors)
   return std::min<std::size_t>({readings.sensor_count, model_sensors, kFieldSensors});
 }
 
+// A pose needs fresh readings of two sensors at least (6 readings for 5 unknowns).
+bool fittable(const FieldReadings& readings, std::size_t model_sensors) {
+  int fresh_sensors = 0;
+  for (std::size_t s = 0; s < sensors_of(readings, model_sensors); ++s)
+    fresh_sensors += fresh(readings.status[s]) ? 1 : 0;
+  return fresh_sensors >= 2;
+}
+
 }  // namespace
 
 MaggyShadow::Ports MaggyShadow::declare_ports(PortList& ports) {
@@ -53,6 +61,9 @@ MaggyShadow::MaggyShadow(MaggyShadowConfig config)
     throw std::invalid_argument("maggy shadow: pull_back.velocity_gain must be in [0, 2)");
   if (p.iterations < 1)
     throw std::invalid_argument("maggy shadow: pull_back.iterations must be >= 1");
+  for (const SensorCalibration& c : config_.sensors)
+    if (!(c.gain > 0.0) || !std::isfinite(c.gain))
+      throw std::invalid_argument("maggy shadow: a sensor's gain must be finite and > 0");
   if (config_.params.field_sensor_positions_m.size() > kFieldSensors)
     throw std::invalid_argument("maggy shadow: at most " + std::to_string(kFieldSensors) +
                                 " field sensors");
@@ -69,12 +80,15 @@ void MaggyShadow::output(const StepContext&, const InputFrame& in, OutputFrame& 
   for (std::size_t s = 0; s < p.sensor_count; ++s) {
     p.status[s] = measured.status[s];
     for (std::size_t axis = 0; axis < 3; ++axis) {
-      p.predicted_t[s][axis] = predicted(static_cast<Eigen::Index>(3 * s + axis));
+      const SensorCalibration& c = config_.sensors[s];
+      p.predicted_t[s][axis] =
+          c.gain * predicted(static_cast<Eigen::Index>(3 * s + axis)) + c.offset_t[axis];
       if (fresh(measured.status[s]) && !fit_whole_)
         p.residual_t[s][axis] = measured.field_t[s][axis] - p.predicted_t[s][axis];
     }
   }
-  p.flags = (pulls_back() ? shadow_status::kPulledBack : 0u) |
+  const bool pulled_back = pulls_back() && fittable(measured, sensors.size());
+  p.flags = (pulled_back ? shadow_status::kPulledBack : 0u) |
             (restarted_ ? shadow_status::kReset : 0u) |
             (fit_whole_ ? shadow_status::kStarting : 0u);
   // The pose the prediction is of (before this step's pull-back).
@@ -91,15 +105,16 @@ std::optional<Pose> MaggyShadow::fitted_pose(const FieldReadings& measured) cons
   std::vector<Eigen::Vector3d> positions(sensors.begin(),
                                          sensors.begin() + static_cast<std::ptrdiff_t>(count));
   Eigen::VectorXd readings(3 * static_cast<Eigen::Index>(count));
+  if (!fittable(measured, sensors.size())) return std::nullopt;
   std::vector<bool> used(count);
-  int fresh_sensors = 0;
   for (std::size_t s = 0; s < count; ++s) {
     used[s] = fresh(measured.status[s]);
-    fresh_sensors += used[s] ? 1 : 0;
+    // The pose is of the field itself: the sensors' calibration undone first.
+    const SensorCalibration& c = config_.sensors[s];
     for (std::size_t axis = 0; axis < 3; ++axis)
-      readings(static_cast<Eigen::Index>(3 * s + axis)) = measured.field_t[s][axis];
+      readings(static_cast<Eigen::Index>(3 * s + axis)) =
+          (measured.field_t[s][axis] - c.offset_t[axis]) / c.gain;
   }
-  if (fresh_sensors < 2) return std::nullopt;
   return fit_pose(model_, positions, readings, used, held_currents_, state_,
                   config_.pull_back.iterations)
       .pose;

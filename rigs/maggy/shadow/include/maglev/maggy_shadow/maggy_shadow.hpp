@@ -35,12 +35,20 @@ struct PullBack {
   int iterations = 3;             // Levenberg–Marquardt iterations per fit
 };
 
+// A field sensor as the shadow models it: reading = gain · B + offset_t (per axis), the
+// emulator's --physics convention; what maglev-calibrate fits.
+struct SensorCalibration {
+  Vec3 offset_t{};
+  double gain = 1.0;
+};
+
 struct MaggyShadowConfig {
   maggy::MaggyParameters params = maggy::maggy_v2_parameters();
   maggy::MaggyModelOptions options;
   int substeps = 1;                       // RK4 steps per sample
   std::optional<double> equilibrium_z_m;  // where it starts, before the first fit
   hbridge::HBridgeChannelParameters channel;
+  std::array<SensorCalibration, kFieldSensors> sensors{};
   PullBack pull_back;
 };
 
