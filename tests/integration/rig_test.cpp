@@ -718,5 +718,59 @@ TEST(Rig, AShadowBesideTheEmulatedRigSeesARigThatIsNotItsModel) {
   EXPECT_GT(*other, 1.3 * *model) << "model " << *model << " T, perturbed rig " << *other << " T";
 }
 
+// The walk-through of README "Model against rig": a shadowed run against an emulator whose
+// physics differ from the model is recorded, maglev-calibrate fits polarisation, coil
+// resistance and sensor 1's Bz offset to it (each within 4 standard errors of the emulator's
+// truth), writes the fitted shadow scenario, and the re-run with it has lower residuals
+// (measured by hand: 0.195 -> 0.115 mT RMS).
+TEST(Rig, CalibrationFromAnEmulatedRunLowersTheShadowsResiduals) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  const std::vector<std::string> perturbed = {
+      "--physics", (source_dir() / "scenarios" / "maggy_rig_perturbed_physics.json").string()};
+  const auto shadow_run = [&](const std::filesystem::path& scenario, int domain,
+                              std::vector<std::string> extra) {
+    Emulator emulator(dir, perturbed);
+    const auto rig = dir.write(
+        "run.pbtxt", scenario_variant(scenario, {{"duration_s", "2"},
+                                                 {"device", "\"" + emulator.link() + "\""},
+                                                 {"design_file", "\"" + design.string() + "\""}}));
+    std::vector<std::string> argv = {bin("maglev-run"), rig.string(),
+                                     "--domain",        std::to_string(test_domain(domain)),
+                                     "--summary-json",  dir.path("s.json").string()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    const auto r = run_command(argv, seconds(120));
+    const auto report = emulator.stop();
+    if (r.exit_code != 0 && too_busy(report)) return std::optional<double>();
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    if (r.exit_code != 0) return std::optional<double>();
+    return std::optional<double>(
+        read_json(dir.path("s.json"))["metrics"]["shadow"]["rms"].get<double>());
+  };
+  const auto recording = dir.path("rig.mcap");
+  const auto before = shadow_run(source_dir() / "scenarios" / "maggy_rig_emulated_shadow.pbtxt", 58,
+                                 {"--record", recording.string()});
+  if (!before) GTEST_SKIP() << "the machine was too busy for a real-time rig run";
+  const auto fitted = dir.path("fitted.pbtxt");
+  const auto c = run_command(
+      {bin("maglev-calibrate"), recording.string(), "--fit", "polarisation,coil_r,offset1_z",
+       "--out-scenario", fitted.string(), "--json", dir.path("fit.json").string()},
+      seconds(120));
+  ASSERT_EQ(c.exit_code, 0) << c.out << c.err;
+  const auto fit = read_json(dir.path("fit.json"));
+  const auto expect_within = [&](const char* name, double truth) {
+    const auto& p = fit["parameters"][name];
+    EXPECT_NEAR(p["value"].get<double>(), truth, 4 * p["standard_error"].get<double>()) << p;
+  };
+  expect_within("polarisation", 0.97);
+  expect_within("coil_r", 4.4);
+  expect_within("offset1_z", 2e-4);
+  EXPECT_LT(fit["rms_after_t"].get<double>(), fit["rms_before_t"].get<double>());
+  const auto after = shadow_run(fitted, 59, {});
+  if (!after) GTEST_SKIP() << "the machine was too busy for a real-time rig run";
+  EXPECT_LT(*after, 0.75 * *before) << "before " << *before << " T, after " << *after << " T";
+}
+
 }  // namespace
 }  // namespace maglev::testing
