@@ -135,14 +135,8 @@ std::vector<std::pair<double, std::vector<double>>> rows_of(
   return out;
 }
 
-// A fitted parameter as maglev-calibrate prints and writes it (the bogie's and Maggy's).
-struct Fitted {
-  std::string name;
-  double initial = 0.0, value = 0.0, standard_error = 0.0;
-};
-
 struct FitReport {
-  std::vector<Fitted> parameters;
+  std::vector<FittedParameter> parameters;  // the bogie's or Maggy's
   std::size_t readings = 0;
   int iterations = 0;
   bool converged = false;
@@ -300,8 +294,7 @@ int calibrate_maggy(const Arguments& args, const recording::Recording& recording
   FitReport report{
       {},   fit.readings, fit.iterations, fit.converged, fit.rms_before_t, fit.rms_after_t, 1e3,
       "mT", "t"};
-  for (const auto& p : fit.parameters)
-    report.parameters.push_back({p.name, p.initial, p.value, p.standard_error});
+  report.parameters = fit.parameters;
   print_and_write(report, args,
                   model_file + fmt::format(", {} samples with their poses", fit.samples),
                   "field readings");
@@ -397,8 +390,7 @@ int run(int argc, char** argv) {
   FitReport report{
       {},   fit.readings, fit.iterations, fit.converged, fit.rms_before_m, fit.rms_after_m, 1e6,
       "µm", "m"};
-  for (const auto& p : fit.parameters)
-    report.parameters.push_back({p.name, p.initial, p.value, p.standard_error});
+  report.parameters = fit.parameters;
   print_and_write(report, args, model_file, "readings");
   if (args.out_scenario)
     write_fitted_scenario(loaded.scenario, model_file, fit, args.recording, *args.out_scenario);

@@ -66,7 +66,7 @@ MaggyMeasuredRun rig_run(const Truth& truth) {
   return run;
 }
 
-const MaggyFittedParameter& named(const MaggyFit& fit, const std::string& name) {
+const FittedParameter& named(const MaggyFit& fit, const std::string& name) {
   for (const auto& p : fit.parameters)
     if (p.name == name) return p;
   throw std::runtime_error("no " + name);

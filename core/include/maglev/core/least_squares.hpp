@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace maglev {
@@ -28,6 +29,14 @@ struct LeastSquaresResult {
   std::size_t residuals = 0;           // m
   int iterations = 0;
   bool converged = false;
+};
+
+// One named parameter of a fitted model, as a calibration reports it.
+struct FittedParameter {
+  std::string name;
+  double initial = 0.0;
+  double value = 0.0;
+  double standard_error = 0.0;
 };
 
 // r(x): every call must give the same number of residuals.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "maglev/bogie/signals.hpp"
+#include "maglev/core/least_squares.hpp"
 #include "maglev/plant/bogie_plant.hpp"
 
 namespace maglev::plant {
@@ -34,12 +35,7 @@ struct MeasuredRun {
 // c_alpha (c2), c_beta (c3), mass.
 const std::vector<std::string>& bogie_fit_parameter_names();
 
-struct FittedParameter {
-  std::string name;
-  double initial = 0.0;
-  double value = 0.0;
-  double standard_error = 0.0;
-};
+using maglev::FittedParameter;  // core/least_squares.hpp
 
 struct BogieFit {
   std::vector<FittedParameter> parameters;

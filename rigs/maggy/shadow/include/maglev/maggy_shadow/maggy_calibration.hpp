@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "maglev/core/least_squares.hpp"
 #include "maglev/maggy/signals.hpp"
 #include "maglev/maggy_shadow/maggy_shadow.hpp"
 
@@ -35,15 +36,8 @@ const std::vector<std::string>& maggy_fit_parameter_names();
 // std::invalid_argument naming an unknown one.
 std::vector<std::string> expand_maggy_fit_names(const std::vector<std::string>& names);
 
-struct MaggyFittedParameter {
-  std::string name;
-  double initial = 0.0;
-  double value = 0.0;
-  double standard_error = 0.0;
-};
-
 struct MaggyFit {
-  std::vector<MaggyFittedParameter> parameters;
+  std::vector<FittedParameter> parameters;  // core/least_squares.hpp
   double rms_before_t = 0.0;  // every used reading, the model as given (each pose fitted)
   double rms_after_t = 0.0;
   std::size_t samples = 0;   // M
@@ -57,7 +51,8 @@ struct MaggyFit {
 };
 
 // `samples`: how many samples the fit uses, spread evenly over those with three fresh
-// readings (200: about 4 s; the cost grows with its square). Throws std::invalid_argument for unknown names or a run with too few samples.
+// readings (200: about 4 s; the cost grows with its square). Throws std::invalid_argument for
+// unknown names or a run with too few samples.
 MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
                    const std::vector<std::string>& parameters, std::size_t samples = 200);
 
