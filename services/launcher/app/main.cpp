@@ -448,13 +448,20 @@ int run(int argc, char** argv) {
   // Fast DDS 2.9.1 with DDS-Security now and then never matches one pair of endpoints after
   // their participants authenticated (measured: 1 launch in 16 on one host, nothing logged).
   // Such a launch fails before step 0 with no sample written, so a launch whose processes are
-  // all on this host (no --here) is made once more.
+  // all on this host (no --here) is made again, up to twice (CI saw two in a row fail once,
+  // 2026-12-18: a participant that never started, then a pair never matched).
   const bool may_relaunch = !settings.dds.security_dir.empty() && args.here.empty();
+  constexpr int kSecuredLaunches = 3;
   bool never_started = false;
-  const int code = run_distributed(args, loaded, settings, progress_interval, never_started);
-  if (code == ExitCode::kExitOk || !never_started || !may_relaunch) return code;
-  spdlog::warn("the secured launch never started (see above): launching once more");
-  return run_distributed(args, loaded, settings, progress_interval, never_started);
+  int code = run_distributed(args, loaded, settings, progress_interval, never_started);
+  for (int launch = 2;
+       launch <= kSecuredLaunches && code != ExitCode::kExitOk && never_started && may_relaunch;
+       ++launch) {
+    spdlog::warn("the secured launch never started (see above): launching again ({} of {})", launch,
+                 kSecuredLaunches);
+    code = run_distributed(args, loaded, settings, progress_interval, never_started);
+  }
+  return code;
 }
 
 }  // namespace
