@@ -291,10 +291,15 @@ int calibrate_maggy(const Arguments& args, const recording::Recording& recording
   const maggy_shadow::MaggyShadowConfig model = maggy_model_of(loaded.scenario);
   const maggy_shadow::MaggyFit fit =
       maggy_shadow::fit_maggy(model, maggy_measured_run(recording), names);
-  FitReport report{
-      {},   fit.readings, fit.iterations, fit.converged, fit.rms_before_t, fit.rms_after_t, 1e3,
-      "mT", "t"};
-  report.parameters = fit.parameters;
+  const FitReport report{fit.parameters,
+                         fit.readings,
+                         fit.iterations,
+                         fit.converged,
+                         fit.rms_before_t,
+                         fit.rms_after_t,
+                         1e3,
+                         "mT",
+                         "t"};
   print_and_write(report, args,
                   model_file + fmt::format(", {} samples with their poses", fit.samples),
                   "field readings");
@@ -306,6 +311,8 @@ int calibrate_maggy(const Arguments& args, const recording::Recording& recording
     auto& shadow = *participant->mutable_maggy_shadow();
     shadow.set_magnet_polarisation_t(fit.fitted.params.magnet.polarisation_t);
     shadow.mutable_channel()->set_resistance_ohm(fit.fitted.channel.resistance_ohm);
+    shadow.mutable_channel()->set_inductance_h(fit.fitted.channel.inductance_h);
+    shadow.set_solenoid_radius_factor(fit.fitted.solenoid_radius_factor);
     shadow.clear_sensor();
     for (std::size_t s = 0; s < kFieldSensors; ++s) {
       auto& sensor = *shadow.add_sensor();
@@ -387,10 +394,15 @@ int run(int argc, char** argv) {
   const plant::MeasuredRun run = measured_run(recording, plant, model.coils.enabled);
   const plant::BogieFit fit = plant::fit_bogie(model, run, names);
 
-  FitReport report{
-      {},   fit.readings, fit.iterations, fit.converged, fit.rms_before_m, fit.rms_after_m, 1e6,
-      "µm", "m"};
-  report.parameters = fit.parameters;
+  const FitReport report{fit.parameters,
+                         fit.readings,
+                         fit.iterations,
+                         fit.converged,
+                         fit.rms_before_m,
+                         fit.rms_after_m,
+                         1e6,
+                         "µm",
+                         "m"};
   print_and_write(report, args, model_file, "readings");
   if (args.out_scenario)
     write_fitted_scenario(loaded.scenario, model_file, fit, args.recording, *args.out_scenario);

@@ -772,5 +772,55 @@ TEST(Rig, CalibrationFromAnEmulatedRunLowersTheShadowsResiduals) {
   EXPECT_LT(*after, 0.75 * *before) << "before " << *before << " T, after " << *after << " T";
 }
 
+// The identification run rehearsed (README "Model against rig"): against an emulator whose
+// coils differ from the model too (L +15 %, radius factor 1.05:
+// scenarios/maggy_rig_perturbed_coils.json), the excitation's duty steps let maglev-calibrate
+// fit L and the radius factor beside J, R and an offset, each within 4 standard errors of the
+// emulator's truth (measured by hand: 0.1, 0.4, 0.2, 0.5 and 1.1 of them), and write them into
+// the fitted shadow.
+TEST(Rig, AnIdentificationRunOnTheEmulatorGivesTheCoilsInductanceAndRadiusFactor) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  Emulator emulator(
+      dir, {"--physics", (source_dir() / "scenarios" / "maggy_rig_perturbed_coils.json").string()});
+  const auto rig =
+      dir.write("excitation.pbtxt",
+                scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated_excitation.pbtxt",
+                                 {{"device", "\"" + emulator.link() + "\""},
+                                  {"design_file", "\"" + design.string() + "\""}}));
+  const auto recording = dir.path("excitation.mcap");
+  const auto r = run_command({bin("maglev-run"), rig.string(), "--domain",
+                              std::to_string(test_domain(67)), "--record", recording.string()},
+                             seconds(120));
+  const auto report = emulator.stop();
+  if (r.exit_code != 0 && too_busy(report)) GTEST_SKIP() << busy_message(report);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto fitted = dir.path("fitted.pbtxt");
+  const auto c =
+      run_command({bin("maglev-calibrate"), recording.string(), "--model",
+                   (source_dir() / "scenarios" / "maggy_rig_emulated_shadow.pbtxt").string(),
+                   "--fit", "polarisation,coil_r,coil_l,radius_factor,offset1_z", "--out-scenario",
+                   fitted.string(), "--json", dir.path("fit.json").string()},
+                  seconds(120));
+  ASSERT_EQ(c.exit_code, 0) << c.out << c.err;
+  const auto fit = read_json(dir.path("fit.json"));
+  for (const auto& [name, truth] :
+       std::vector<std::pair<std::string, double>>{{"polarisation", 0.97},
+                                                   {"coil_r", 4.4},
+                                                   {"coil_l", 7.5e-3},
+                                                   {"radius_factor", 1.05},
+                                                   {"offset1_z", 2e-4}}) {
+    const auto& p = fit["parameters"][name];
+    EXPECT_NEAR(p["value"].get<double>(), truth, 4 * p["standard_error"].get<double>())
+        << name << " " << p;
+  }
+  EXPECT_LT(fit["rms_after_t"].get<double>(), fit["rms_before_t"].get<double>());
+  std::ifstream in(fitted);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("solenoid_radius_factor: 1.0"), std::string::npos) << text;
+  EXPECT_NE(text.find("inductance_h: 0.007"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace maglev::testing

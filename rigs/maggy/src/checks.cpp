@@ -191,6 +191,7 @@ void check_maggy_shadow_kind(const MaggyShadow& shadow, const registry::KindCont
   check.int_in_range(key, "iterations", p.iterations(), 1, 100);
   if (shadow.has_magnet_polarisation_t())
     check.positive(context.key, "magnet_polarisation_t", shadow.magnet_polarisation_t());
+  check.positive(context.key, "solenoid_radius_factor", shadow.solenoid_radius_factor());
   for (int i = 0; i < shadow.sensor_size(); ++i) {
     const auto& sensor = shadow.sensor(i);
     const std::string sensor_key = join_path(context.key, "sensor[" + std::to_string(i) + "]");

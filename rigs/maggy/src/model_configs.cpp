@@ -91,6 +91,7 @@ maggy_shadow::MaggyShadowConfig to_maggy_shadow_config(const MaggyShadow& shadow
   config.channel = to_hbridge_channel(shadow.channel());
   if (shadow.has_magnet_polarisation_t())
     config.params.magnet.polarisation_t = shadow.magnet_polarisation_t();
+  config.solenoid_radius_factor = shadow.solenoid_radius_factor();
   for (const MaggySensorCalibration& sensor : shadow.sensor()) {
     if (sensor.index() < 1 || sensor.index() > kFieldSensors) continue;  // refused by its checks
     auto& c = config.sensors[sensor.index() - 1];

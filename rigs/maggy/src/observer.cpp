@@ -1,7 +1,6 @@
 // Maggy's run metrics: transient of the magnet's pose, lateral offset, peak force; solenoid
 // energy and currents; field-sensor saturation and dropouts; PWM duties; a shadow plant's
-// residuals. Running sums and
-// extremes only: its memory does not grow with the run.
+// residuals. Running sums and extremes only: its memory does not grow with the run.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -145,7 +144,7 @@ class MaggyObserver final : public SignalObserver {
     if (p.flags & shadow_status::kStarting) return;
     ++shadow_.predicted;
     for (std::size_t s = 0; s < p.sensor_count && s < kFieldSensors; ++s) {
-      if (p.status[s] & (field_status::kDropout | field_status::kSaturated)) continue;
+      if (!field_status::fresh(p.status[s])) continue;
       for (std::size_t axis = 0; axis < 3; ++axis) {
         auto& a = shadow_.axes[s][axis];
         const double e = p.residual_t[s][axis];

@@ -23,6 +23,8 @@ struct Truth {
   double polarisation_t = 1.0 * 0.97;
   double resistance_ohm = 4.4;
   double offset1_z_t = 2e-4;
+  double inductance_h = 6.5e-3;  // the model's
+  double radius_factor = 1.0;
 };
 
 // 0.1 s of the rig under duties that step every 2 ms (each coil its own pattern), read by
@@ -31,9 +33,13 @@ MaggyMeasuredRun rig_run(const Truth& truth) {
   maggy::MaggyPlantConfig plant_config;
   plant_config.params.magnet.polarisation_t = truth.polarisation_t;
   plant_config.initial_offset[0] = 0.5e-3;
+  for (auto& solenoid : plant_config.params.solenoids) solenoid.radius_m *= truth.radius_factor;
   maggy::MaggyPlant plant(plant_config);
   hbridge::HBridgeAmplifierConfig amplifier_config;
-  for (auto& c : amplifier_config.channels) c.resistance_ohm = truth.resistance_ohm;
+  for (auto& c : amplifier_config.channels) {
+    c.resistance_ohm = truth.resistance_ohm;
+    c.inductance_h = truth.inductance_h;
+  }
   hbridge::HBridgeAmplifier amplifier(amplifier_config);
   Random noise(derive_seed(7, "calibration test", 0));
   MaggyMeasuredRun run;
@@ -97,6 +103,40 @@ TEST(MaggyCalibration, RecoversPolarisationCoilResistanceAndASensorOffset) {
   EXPECT_EQ(fit.fitted.params.magnet.polarisation_t, j.value);
   EXPECT_EQ(fit.fitted.channel.resistance_ohm, r.value);
   EXPECT_EQ(fit.fitted.sensors[0].offset_t[2], b.value);
+}
+
+// The coils differ too: L +15 % (its time constant shows in each 2 ms duty step's current
+// rise, re-run through the H-bridge model) and every solenoid's thin-loop radius × 1.05 (their
+// field at the sensors per amp).
+TEST(MaggyCalibration, RecoversTheCoilsInductanceAndRadiusFactor) {
+  Truth truth;
+  truth.inductance_h = 7.5e-3;
+  truth.radius_factor = 1.05;
+  const MaggyFit fit = fit_maggy(
+      {}, rig_run(truth), {"polarisation", "coil_r", "coil_l", "radius_factor", "offset1_z"});
+  EXPECT_TRUE(fit.converged);
+  const auto& l = named(fit, "coil_l");
+  const auto& a = named(fit, "radius_factor");
+  EXPECT_EQ(l.initial, 6.5e-3);
+  EXPECT_EQ(a.initial, 1.0);
+  EXPECT_NEAR(l.value, truth.inductance_h, 4 * l.standard_error) << l.standard_error;
+  EXPECT_NEAR(a.value, truth.radius_factor, 4 * a.standard_error) << a.standard_error;
+  EXPECT_LT(l.standard_error, 0.25e-3);  // each small against its perturbation (1 mH, 0.05)
+  EXPECT_LT(a.standard_error, 0.0125);
+  for (const char* name : {"polarisation", "coil_r", "offset1_z"}) {
+    const auto& p = named(fit, name);
+    const double truth_value = std::string(name) == "polarisation" ? truth.polarisation_t
+                               : std::string(name) == "coil_r"     ? truth.resistance_ohm
+                                                                   : truth.offset1_z_t;
+    EXPECT_NEAR(p.value, truth_value, 4 * p.standard_error) << name << " " << p.standard_error;
+  }
+  EXPECT_LT(fit.rms_after_t, 0.75 * kNoiseT);
+  EXPECT_EQ(fit.fitted.channel.inductance_h, l.value);
+  EXPECT_EQ(fit.fitted.solenoid_radius_factor, a.value);
+}
+
+TEST(MaggyCalibration, TooFewSamplesAreRefused) {
+  EXPECT_THROW(fit_maggy({}, rig_run(Truth{}), {"coil_r"}, 5), std::invalid_argument);
 }
 
 TEST(MaggyCalibration, UnknownNamesAreRefusedAndGroupsExpand) {

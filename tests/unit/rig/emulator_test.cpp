@@ -197,6 +197,13 @@ TEST(RigEmulator, APhysicsFileWithAMistakeNamesTheFileAndTheField) {
     return std::string("(no error)");
   };
   EXPECT_EQ(error_of(R"({"polarisation_t": 0.97, "sensor_gain": [1, 1, 1.02]})"), "(no error)");
+  EXPECT_EQ(error_of(R"({"coil_inductance_h": 0.0075, "solenoid_radius_factor": 1.05})"),
+            "(no error)");
+  EXPECT_DOUBLE_EQ(*load_physics(file.string()).solenoid_radius_factor, 1.05);
+  EXPECT_DOUBLE_EQ(to_json(load_physics(file.string()))["coil_inductance_h"].get<double>(), 0.0075);
+  EXPECT_NE(error_of(R"({"solenoid_radius_factor": 0})")
+                .find(": solenoid_radius_factor: expected a number > 0"),
+            std::string::npos);
   EXPECT_NE(error_of(R"({"magnet_mass_kg": -1})").find(": magnet_mass_kg: expected a number > 0"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"sensor_offset_t": [[0, 0], [0, 0, 0], [0, 0, 0]]})")

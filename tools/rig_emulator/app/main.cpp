@@ -124,7 +124,8 @@ void add_options(CLI::App& app, Options& o) {
           [](const std::string& text) { maggy::maggy_parameters_by_name(text); }));
   app.add_option("--physics", o.physics,
                  "where the rig differs from the model: a JSON file of polarisation_t, "
-                 "magnet_mass_kg, sensor_offset_t, sensor_gain, coil_resistance_ohm")
+                 "magnet_mass_kg, sensor_offset_t, sensor_gain, coil_resistance_ohm, "
+                 "coil_inductance_h, solenoid_radius_factor")
       ->type_name("FILE");
   app.add_option("--model", o.model, "the magnets' field model (default fast)")
       ->type_name("fast|accurate")

@@ -51,6 +51,9 @@ maggy::MaggyPlantConfig plant_config(const EmulatorOptions& options) {
     config.params.magnet.polarisation_t = *options.physics.polarisation_t;
   if (options.physics.magnet_mass_kg)
     config.params.magnet.mass_kg = *options.physics.magnet_mass_kg;
+  if (options.physics.solenoid_radius_factor)
+    for (auto& solenoid : config.params.solenoids)
+      solenoid.radius_m *= *options.physics.solenoid_radius_factor;
   config.initial_offset = options.initial_offset;
   return config;
 }
@@ -69,9 +72,12 @@ field_sensors::FieldSensorArrayConfig sensor_config(const EmulatorOptions& optio
 
 hbridge::HBridgeAmplifierConfig amplifier_config(const EmulatorOptions& options) {
   hbridge::HBridgeAmplifierConfig config;
-  if (options.physics.coil_resistance_ohm)
-    for (auto& channel : config.channels)
+  for (auto& channel : config.channels) {
+    if (options.physics.coil_resistance_ohm)
       channel.resistance_ohm = *options.physics.coil_resistance_ohm;
+    if (options.physics.coil_inductance_h)
+      channel.inductance_h = *options.physics.coil_inductance_h;
+  }
   return config;
 }
 
@@ -345,6 +351,10 @@ EmulatorPhysics load_physics(const std::string& path) {
       physics.magnet_mass_kg = finite_number(value, where, true);
     } else if (key == "coil_resistance_ohm") {
       physics.coil_resistance_ohm = finite_number(value, where, true);
+    } else if (key == "coil_inductance_h") {
+      physics.coil_inductance_h = finite_number(value, where, true);
+    } else if (key == "solenoid_radius_factor") {
+      physics.solenoid_radius_factor = finite_number(value, where, true);
     } else if (key == "sensor_gain") {
       if (!value.is_array() || value.size() != kFieldSensors)
         throw std::invalid_argument(where + ": expected " + std::to_string(kFieldSensors) +
@@ -368,7 +378,8 @@ EmulatorPhysics load_physics(const std::string& path) {
       throw std::invalid_argument(where +
                                   ": unknown field (expected polarisation_t, "
                                   "magnet_mass_kg, sensor_offset_t, sensor_gain, "
-                                  "coil_resistance_ohm)");
+                                  "coil_resistance_ohm, coil_inductance_h, "
+                                  "solenoid_radius_factor)");
     }
   }
   return physics;
@@ -380,6 +391,9 @@ nlohmann::json to_json(const EmulatorPhysics& physics) {
   if (physics.polarisation_t) out["polarisation_t"] = *physics.polarisation_t;
   if (physics.magnet_mass_kg) out["magnet_mass_kg"] = *physics.magnet_mass_kg;
   if (physics.coil_resistance_ohm) out["coil_resistance_ohm"] = *physics.coil_resistance_ohm;
+  if (physics.coil_inductance_h) out["coil_inductance_h"] = *physics.coil_inductance_h;
+  if (physics.solenoid_radius_factor)
+    out["solenoid_radius_factor"] = *physics.solenoid_radius_factor;
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include "maglev/core/least_squares.hpp"
 #include "maglev/hbridge/hbridge_amplifier.hpp"
 #include "maglev/maggy/equilibrium.hpp"
+#include "maglev/maggy/field_sources.hpp"
 #include "maglev/maggy/maggy_model.hpp"
 #include "maglev/maggy_shadow/pose_fit.hpp"
 
@@ -22,7 +23,7 @@ constexpr const char* kAxes[] = {"x", "y", "z"};
 bool all_fresh(const FieldReadings& r) {
   if (r.sensor_count < kFieldSensors) return false;
   for (std::size_t s = 0; s < kFieldSensors; ++s)
-    if (r.status[s] & (field_status::kDropout | field_status::kSaturated)) return false;
+    if (!field_status::fresh(r.status[s])) return false;
   return true;
 }
 
@@ -30,12 +31,16 @@ bool all_fresh(const FieldReadings& r) {
 struct Values {
   double polarisation_t = 0.0;
   double coil_resistance_ohm = 0.0;
+  double coil_inductance_h = 0.0;
+  double radius_factor = 1.0;
   std::array<SensorCalibration, kFieldSensors> sensors{};
 };
 
 double& value_of(Values& v, const std::string& name) {
   if (name == "polarisation") return v.polarisation_t;
   if (name == "coil_r") return v.coil_resistance_ohm;
+  if (name == "coil_l") return v.coil_inductance_h;
+  if (name == "radius_factor") return v.radius_factor;
   for (std::size_t s = 0; s < kFieldSensors; ++s) {
     if (name == "gain" + std::to_string(s + 1)) return v.sensors[s].gain;
     for (std::size_t axis = 0; axis < 3; ++axis)
@@ -59,11 +64,40 @@ std::vector<maggy::SolenoidCurrents> held_currents(const MaggyMeasuredRun& run,
   return held;
 }
 
+// The base's field at the sensors is affine in the solenoid currents (Biot–Savart is linear in
+// every loop's current): B(s) = B₀(s) + G(s)·i. Built once per radius factor, it spares the fit
+// the loops' elliptic integrals at every sample.
+struct SourceFieldMap {
+  std::array<Eigen::Vector3d, kFieldSensors> at_zero_current;
+  std::array<Eigen::Matrix<double, 3, kSolenoids>, kFieldSensors> per_amp;
+
+  Eigen::Vector3d field(std::size_t sensor, const maggy::SolenoidCurrents& currents_a) const {
+    return at_zero_current[sensor] +
+           per_amp[sensor] * Eigen::Map<const Eigen::Vector4d>(currents_a.data());
+  }
+};
+
+SourceFieldMap source_field_map(const MaggyShadowConfig& config) {
+  const maggy::FieldSources sources(model_parameters(config), config.options);
+  const auto& sensors = config.params.field_sensor_positions_m;
+  SourceFieldMap map;
+  for (std::size_t s = 0; s < kFieldSensors; ++s) {
+    map.at_zero_current[s] = sources.field_at(sensors[s], {});
+    for (std::size_t i = 0; i < kSolenoids; ++i) {
+      maggy::SolenoidCurrents unit{};
+      unit[i] = 1.0;
+      map.per_amp[s].col(static_cast<Eigen::Index>(i)) =
+          sources.field_at(sensors[s], unit) - map.at_zero_current[s];
+    }
+  }
+  return map;
+}
+
 }  // namespace
 
 const std::vector<std::string>& maggy_fit_parameter_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {"polarisation", "coil_r"};
+    std::vector<std::string> n = {"polarisation", "coil_r", "coil_l", "radius_factor"};
     for (int s = 1; s <= 3; ++s)
       for (const char* axis : kAxes) n.push_back("offset" + std::to_string(s) + "_" + axis);
     for (int s = 1; s <= 3; ++s) n.push_back("gain" + std::to_string(s));
@@ -101,6 +135,9 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
                    const std::vector<std::string>& parameters, std::size_t samples) {
   const std::vector<std::string> names = expand_maggy_fit_names(parameters);
   if (names.empty()) throw std::invalid_argument("no parameter to fit");
+  if (samples < 10)
+    throw std::invalid_argument("a fit needs 10 samples at least, was asked for " +
+                                std::to_string(samples));
   if (run.fields.size() != run.duties.size())
     throw std::invalid_argument("the run has " + std::to_string(run.fields.size()) +
                                 " field readings but " + std::to_string(run.duties.size()) +
@@ -116,12 +153,13 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
   for (std::size_t i = 0; i < samples; ++i)
     used.push_back(usable[(i * (usable.size() - 1)) / (samples - 1)]);
 
-  const maggy::MaggyModel maggy_model(model.params, model.options);
+  const maggy::MaggyModel maggy_model(model_parameters(model), model.options);
   const auto& sensors = model.params.field_sensor_positions_m;
   const double j0 = model.params.magnet.polarisation_t;
   const MagnetStateVector rest = maggy::rest_state_on_axis(
       maggy::floating_equilibrium(maggy_model, model.equilibrium_z_m, "maggy calibration").z_m);
-  Values initial{j0, model.channel.resistance_ohm, model.sensors};
+  Values initial{j0, model.channel.resistance_ohm, model.channel.inductance_h,
+                 model.solenoid_radius_factor, model.sensors};
   const std::size_t p_count = names.size();
 
   // Each used sample's pose from the nominal model: the poses' starting values.
@@ -132,6 +170,8 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
     const double v = value_of(initial, name);
     x0.push_back(v);
     scale.push_back(name.rfind("offset", 0) == 0 ? 1e-4 : std::abs(v));
+    if (!(scale.back() > 0.0))
+      throw std::invalid_argument("the model's " + name + " is 0: nothing to scale its fit by");
   }
   for (const std::size_t k : used) {
     Eigen::VectorXd readings(9);
@@ -148,8 +188,11 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
     }
   }
 
-  std::optional<double> cached_r;
+  // Re-run only when the values they depend on move (the Jacobian moves one at a time).
+  std::optional<std::pair<double, double>> cached_rl;
   std::vector<maggy::SolenoidCurrents> currents;
+  std::optional<double> cached_factor;
+  SourceFieldMap source_field;
   const auto values_at = [&](const std::vector<double>& x) {
     Values v = initial;
     for (std::size_t i = 0; i < p_count; ++i) value_of(v, names[i]) = x[i];
@@ -157,11 +200,19 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
   };
   const auto residual_rows = [&](const std::vector<double>& x) {
     const Values v = values_at(x);
-    if (!cached_r || *cached_r != v.coil_resistance_ohm) {
+    const std::pair<double, double> rl{v.coil_resistance_ohm, v.coil_inductance_h};
+    if (!cached_rl || *cached_rl != rl) {
       hbridge::HBridgeChannelParameters channel = model.channel;
-      channel.resistance_ohm = v.coil_resistance_ohm;
+      channel.resistance_ohm = rl.first;
+      channel.inductance_h = rl.second;
       currents = held_currents(run, channel);
-      cached_r = v.coil_resistance_ohm;
+      cached_rl = rl;
+    }
+    if (!cached_factor || *cached_factor != v.radius_factor) {
+      MaggyShadowConfig sources = model;
+      sources.solenoid_radius_factor = v.radius_factor;
+      source_field = source_field_map(sources);
+      cached_factor = v.radius_factor;
     }
     std::vector<std::array<double, 9>> rows(used.size());
     for (std::size_t m = 0; m < used.size(); ++m) {
@@ -172,7 +223,7 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
       const std::size_t k = used[m];
       for (std::size_t s = 0; s < kFieldSensors; ++s) {
         const Eigen::Vector3d b =
-            maggy_model.sources().field_at(sensors[s], currents[k]) +
+            source_field.field(s, currents[k]) +
             (v.polarisation_t / j0) * maggy_model.magnet_field_at(state, sensors[s]);
         for (std::size_t axis = 0; axis < 3; ++axis)
           rows[m][3 * s + axis] = run.fields[k].field_t[s][axis] -
@@ -206,6 +257,8 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
   fit.fitted = model;
   fit.fitted.params.magnet.polarisation_t = fitted.polarisation_t;
   fit.fitted.channel.resistance_ohm = fitted.coil_resistance_ohm;
+  fit.fitted.channel.inductance_h = fitted.coil_inductance_h;
+  fit.fitted.solenoid_radius_factor = fitted.radius_factor;
   fit.fitted.sensors = fitted.sensors;
   const auto before = residual_rows(x0);
   const auto after = residual_rows(result.x);

@@ -21,10 +21,6 @@ std::array<hbridge::HBridgeChannel, kSolenoids> make_channels(
           hbridge::HBridgeChannel(p)};
 }
 
-bool fresh(std::uint32_t status) {
-  return (status & (field_status::kDropout | field_status::kSaturated)) == 0;
-}
-
 std::size_t sensors_of(const FieldReadings& readings, std::size_t model_sensors) {
   return std::min<std::size_t>({readings.sensor_count, model_sensors, kFieldSensors});
 }
@@ -33,11 +29,19 @@ std::size_t sensors_of(const FieldReadings& readings, std::size_t model_sensors)
 bool fittable(const FieldReadings& readings, std::size_t model_sensors) {
   int fresh_sensors = 0;
   for (std::size_t s = 0; s < sensors_of(readings, model_sensors); ++s)
-    fresh_sensors += fresh(readings.status[s]) ? 1 : 0;
+    fresh_sensors += field_status::fresh(readings.status[s]) ? 1 : 0;
   return fresh_sensors >= 2;
 }
 
 }  // namespace
+
+maggy::MaggyParameters model_parameters(const MaggyShadowConfig& config) {
+  if (!(config.solenoid_radius_factor > 0.0) || !std::isfinite(config.solenoid_radius_factor))
+    throw std::invalid_argument("maggy shadow: solenoid_radius_factor must be finite and > 0");
+  maggy::MaggyParameters params = config.params;
+  for (auto& solenoid : params.solenoids) solenoid.radius_m *= config.solenoid_radius_factor;
+  return params;
+}
 
 MaggyShadow::Ports MaggyShadow::declare_ports(PortList& ports) {
   return {ports.input<PwmDuties>(topics::kMaggyPwmApplied, Feedthrough::kNone),
@@ -47,7 +51,7 @@ MaggyShadow::Ports MaggyShadow::declare_ports(PortList& ports) {
 
 MaggyShadow::MaggyShadow(MaggyShadowConfig config)
     : config_(std::move(config)),
-      model_(config_.params, config_.options),
+      model_(model_parameters(config_), config_.options),
       channels_(make_channels(config_.channel)),
       state_(maggy::rest_state_on_axis(
           maggy::floating_equilibrium(model_, config_.equilibrium_z_m, "maggy shadow").z_m)),
@@ -83,7 +87,7 @@ void MaggyShadow::output(const StepContext&, const InputFrame& in, OutputFrame& 
       const SensorCalibration& c = config_.sensors[s];
       p.predicted_t[s][axis] =
           c.gain * predicted(static_cast<Eigen::Index>(3 * s + axis)) + c.offset_t[axis];
-      if (fresh(measured.status[s]) && !fit_whole_)
+      if (field_status::fresh(measured.status[s]) && !fit_whole_)
         p.residual_t[s][axis] = measured.field_t[s][axis] - p.predicted_t[s][axis];
     }
   }
@@ -101,21 +105,20 @@ void MaggyShadow::output(const StepContext&, const InputFrame& in, OutputFrame& 
 
 std::optional<Pose> MaggyShadow::fitted_pose(const FieldReadings& measured) const {
   const auto& sensors = config_.params.field_sensor_positions_m;
-  const std::size_t count = sensors_of(measured, sensors.size());
-  std::vector<Eigen::Vector3d> positions(sensors.begin(),
-                                         sensors.begin() + static_cast<std::ptrdiff_t>(count));
-  Eigen::VectorXd readings(3 * static_cast<Eigen::Index>(count));
   if (!fittable(measured, sensors.size())) return std::nullopt;
-  std::vector<bool> used(count);
+  // All the model's sensors go to the fit; those the rig did not report weigh nothing.
+  const std::size_t count = sensors_of(measured, sensors.size());
+  Eigen::VectorXd readings = Eigen::VectorXd::Zero(3 * static_cast<Eigen::Index>(sensors.size()));
+  std::vector<bool> used(sensors.size(), false);
   for (std::size_t s = 0; s < count; ++s) {
-    used[s] = fresh(measured.status[s]);
+    used[s] = field_status::fresh(measured.status[s]);
     // The pose is of the field itself: the sensors' calibration undone first.
     const SensorCalibration& c = config_.sensors[s];
     for (std::size_t axis = 0; axis < 3; ++axis)
       readings(static_cast<Eigen::Index>(3 * s + axis)) =
           (measured.field_t[s][axis] - c.offset_t[axis]) / c.gain;
   }
-  return fit_pose(model_, positions, readings, used, held_currents_, state_,
+  return fit_pose(model_, sensors, readings, used, held_currents_, state_,
                   config_.pull_back.iterations)
       .pose;
 }

@@ -29,6 +29,11 @@ struct MagnetTruth {
 namespace field_status {
 inline constexpr std::uint32_t kSaturated = 1;  // some axis beyond the sensor's range
 inline constexpr std::uint32_t kDropout = 4;    // no fresh reading: last value held
+
+// A reading that says something about this sample: neither held over nor clipped.
+constexpr bool fresh(std::uint32_t status) {
+  return (status & (kDropout | kSaturated)) == 0;
+}
 }  // namespace field_status
 
 // 3-axis magnetic field readings, tesla (the rig bridge converts the firmware's mT).

@@ -53,11 +53,16 @@ struct EmulatorPhysics {
   std::array<Vec3, kFieldSensors> sensor_offset_t{};  // added to each sensor's reading
   std::array<double, kFieldSensors> sensor_gain{1.0, 1.0, 1.0};
   std::optional<double> coil_resistance_ohm;  // every solenoid's R
+  std::optional<double> coil_inductance_h;    // every solenoid's L
+  // Every solenoid's radius × this in the field model (the rig's own code fits one such factor
+  // for the thin-loop model's effective radius): the coils' field at the sensors and on the magnet.
+  std::optional<double> solenoid_radius_factor;
 };
 
 // Reads a JSON file {"polarisation_t": 0.97, "magnet_mass_kg": 0.077, "sensor_offset_t":
-// [[0, 0, 2e-4], …], "sensor_gain": [1, 1, 1.02], "coil_resistance_ohm": 4.4} (every key
-// optional); throws std::invalid_argument naming the file and the field.
+// [[0, 0, 2e-4], …], "sensor_gain": [1, 1, 1.02], "coil_resistance_ohm": 4.4,
+// "coil_inductance_h": 0.0075, "solenoid_radius_factor": 1.05} (every key optional); throws
+// std::invalid_argument naming the file and the field.
 EmulatorPhysics load_physics(const std::string& path);
 nlohmann::json to_json(const EmulatorPhysics& physics);
 

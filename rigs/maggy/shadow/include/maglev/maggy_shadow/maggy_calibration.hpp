@@ -4,10 +4,12 @@
 // the fit is static. At M samples spread over the run, each with its own unknown pose (x, y,
 // z, roll, pitch), the readings are compared with the measurement model
 //   reading_s = gain_s · (B_sources(p_s; i) + (J/J₀)·B_magnet(p_s; pose)) + offset_s
-// (the magnet's field is linear in its polarisation J), with the coil currents i of each
-// sample re-run from the recorded duties through the H-bridge model (so the coil resistance
-// shows in them). Levenberg–Marquardt (core/least_squares.hpp) moves the named parameters and
-// the M poses together; the parameters' standard errors account for the poses.
+// (the magnet's field is linear in its polarisation J; B_sources is the base magnets' and the
+// solenoids', whose thin loops' radius carries the fitted factor), with the coil currents i of
+// each sample re-run from the recorded duties through the H-bridge model (so the coils' R, and
+// after each duty step their L, show in them). Levenberg–Marquardt (core/least_squares.hpp) moves
+// the named parameters and the M poses together; the parameters' standard errors account for the
+// poses.
 
 #include <array>
 #include <cstddef>
@@ -29,8 +31,9 @@ struct MaggyMeasuredRun {
   std::vector<PwmDuties> duties;
 };
 
-// polarisation (the magnet's J, T), coil_r (every coil's resistance, Ω), offset1_x …
-// offset3_z (T), gain1 … gain3.
+// polarisation (the magnet's J, T), coil_r and coil_l (every coil's resistance, Ω, and
+// inductance, H), radius_factor (every solenoid's radius × it), offset1_x … offset3_z (T),
+// gain1 … gain3.
 const std::vector<std::string>& maggy_fit_parameter_names();
 // The names with the groups "offsets" (all nine) and "gains" (all three) expanded; throws
 // std::invalid_argument naming an unknown one.

@@ -50,7 +50,11 @@ struct MaggyShadowConfig {
   hbridge::HBridgeChannelParameters channel;
   std::array<SensorCalibration, kFieldSensors> sensors{};
   PullBack pull_back;
+  double solenoid_radius_factor = 1.0;  // every solenoid's radius in `params` × this
 };
+
+// The parameters the shadow's model is built from: `params` with the radius factor applied.
+maggy::MaggyParameters model_parameters(const MaggyShadowConfig& config);
 
 // Inputs: PwmDuties on maggy/pwm_applied (what the rig applied; a simulated run remaps it to
 // maggy/pwm_command), no feedthrough; FieldReadings on maggy/field, direct. Output:
