@@ -105,6 +105,12 @@ std::size_t StepEngine::run() {
       phase_ = Phase::kAdvance;
       ++phases;
     }
+    // An input without feedthrough is first read here, after the step's output: its sample
+    // may have been lost since (a shadow beside the rig misses one of the rig's duties).
+    if (config_.skip_missing_steps && skip_to_available(k)) {
+      phase_ = Phase::kOutput;
+      continue;
+    }
     if (!gather(k, false)) break;
     component_.advance(ctx, InputFrame(frame_));
     completed_ = std::min<std::int64_t>(next_step_ + config_.period_steps - 1, config_.final_step);

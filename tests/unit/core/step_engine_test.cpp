@@ -213,5 +213,38 @@ TEST(StepEngine, RealTimeSkipsStepsWhoseSamplesNeverCame) {
   EXPECT_EQ(engine.completed_step(), 4);
 }
 
+// An input without feedthrough is read only to advance, after the step's output: a sample lost
+// there (step 2's, found missing once step 4's comes) skips the advance too, instead of
+// failing the run (a shadow beside the rig missed one of its duties).
+TEST(StepEngine, RealTimeSkipsAnAdvanceWhoseSampleNeverCame) {
+  Probe probe(true, Feedthrough::kNone);
+  std::vector<std::uint64_t> steps;
+  StepEngineConfig config{1, 1, 20, {1}};
+  config.skip_missing_steps = true;
+  StepEngine engine(probe, config, [&](std::size_t, const StepContext& ctx, const Signal&) {
+    steps.push_back(ctx.step);
+  });
+  engine.grant_through(20);
+  engine.push_input(0, 0, reading(10));
+  engine.push_input(0, 1, reading(11));
+  engine.run();  // step 2's output is published; its advance waits for its sample
+  EXPECT_EQ(steps, (std::vector<std::uint64_t>{0, 1, 2}));
+  engine.push_input(0, 4, reading(14));  // 2 and 3 lost
+  EXPECT_NO_THROW(engine.run());
+  EXPECT_EQ(steps, (std::vector<std::uint64_t>{0, 1, 2, 4, 5}));
+  EXPECT_EQ(probe.advanced_with, (std::vector<double>{10, 11, 14}));
+  EXPECT_EQ(engine.skipped_steps(), 2u);
+  EXPECT_EQ(engine.completed_step(), 4);
+  // Without skipping (lockstep), the same loss is a protocol error.
+  Probe strict(true, Feedthrough::kNone);
+  StepEngine lockstep(strict, {1, 1, 20, {1}},
+                      [](std::size_t, const StepContext&, const Signal&) {});
+  lockstep.grant_through(20);
+  lockstep.push_input(0, 0, reading(10));
+  lockstep.run();
+  lockstep.push_input(0, 2, reading(12));
+  EXPECT_THROW(lockstep.run(), ProtocolError);
+}
+
 }  // namespace
 }  // namespace maglev
