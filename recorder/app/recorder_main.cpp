@@ -74,6 +74,12 @@ class RecorderTask final : public runtime::LockstepTask {
       }
     }
     const auto lockstep = scenario::effective_lockstep(loaded.scenario);
+    // Beside a real-time run an observer's samples are recorded as they come: it may fall
+    // behind or leave the run, and the run's recording must not wait for it.
+    if (lockstep.real_time)
+      for (std::size_t t = 0; t < info_.topics.size(); ++t)
+        if (plan.participant(plan.producer_of_topic.at(info_.topics[t].topic)).observer)
+          order_.follow_only(t);
     session_ = std::make_unique<runtime::LockstepSession>(
         *dds_,
         runtime::SessionOptions{scenario::kRecorderName, settings.dds.run_id, lockstep.window_steps,

@@ -718,6 +718,53 @@ TEST(Rig, AShadowBesideTheEmulatedRigSeesARigThatIsNotItsModel) {
   EXPECT_GT(*other, 1.3 * *model) << "model " << *model << " T, perturbed rig " << *other << " T";
 }
 
+// A shadow that dies mid-run (SIGKILL at 1 s) takes nothing with it: it changes no sample, so
+// maglev-run names it and the run goes on to its end, held, its recording complete.
+TEST(Rig, AShadowThatDiesMidRunLeavesTheRunAndItsRecordingWhole) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  Emulator emulator(dir);
+  const auto rig =
+      dir.write("shadow.pbtxt",
+                scenario_variant(source_dir() / "scenarios" / "maggy_rig_emulated_shadow.pbtxt",
+                                 {{"duration_s", "2.5"},
+                                  {"device", "\"" + emulator.link() + "\""},
+                                  {"design_file", "\"" + design.string() + "\""}}));
+  const auto recording = dir.path("rig.mcap");
+  bool killed = false;
+  const auto r =
+      run_command({bin("maglev-run"), rig.string(), "--domain", std::to_string(test_domain(68)),
+                   "--record", recording.string(), "--summary-json", dir.path("s.json").string()},
+                  seconds(120), [&](int, double elapsed) {
+                    if (killed || elapsed < 1.0) return;
+                    for (const int pid :
+                         find_processes({"--scenario", rig.string(), "--participant", "shadow"}))
+                      killed = kill(pid, SIGKILL) == 0;
+                  });
+  const auto report = emulator.stop();
+  if (r.exit_code != 0 && too_busy(report)) GTEST_SKIP() << busy_message(report);
+  ASSERT_TRUE(killed) << r.out << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string output = r.out + r.err;
+  EXPECT_NE(output.find("maglev-run: observer shadow ended (killed by signal 9"), std::string::npos)
+      << output;
+  EXPECT_NE(output.find("observer shadow left the run"), std::string::npos) << output;
+  const auto summary = read_json(dir.path("s.json"));
+  EXPECT_EQ(summary["status"], "ok");
+  EXPECT_TRUE(summary["dropped_observers"].contains("shadow")) << summary.dump(2);
+  EXPECT_FALSE(summary["metrics"].contains("shadow")) << summary["metrics"].dump(2);
+  const auto info =
+      run_command({bin("maglev-rec"), "info", recording.string(), "--json"}, seconds(60));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const nlohmann::json recorded = nlohmann::json::parse(info.out);
+  EXPECT_TRUE(recorded["complete"].get<bool>()) << info.out;
+  std::uint64_t field_samples = 0;
+  for (const auto& topic : recorded["topics"])
+    if (topic["topic"] == "maggy/field") field_samples = topic["messages"].get<std::uint64_t>();
+  EXPECT_EQ(field_samples, 12500u) << info.out;
+}
+
 // The walk-through of README "Model against rig": a shadowed run against an emulator whose
 // physics differ from the model is recorded, maglev-calibrate fits polarisation, coil
 // resistance and sensor 1's Bz offset to it (each within 4 standard errors of the emulator's

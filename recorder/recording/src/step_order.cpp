@@ -10,6 +10,7 @@ StepOrder::StepOrder(std::vector<std::uint32_t> topic_periods, std::int64_t fina
     : periods_(std::move(topic_periods)),
       pending_(periods_.size()),
       latest_(periods_.size(), -1),
+      holds_back_(periods_.size(), true),
       final_step_(final_step) {}
 
 std::int64_t StepOrder::latest_step() const {
@@ -35,6 +36,7 @@ void StepOrder::push(std::size_t topic, std::uint64_t step, std::int64_t sim_tim
 std::int64_t StepOrder::complete_through() const {
   std::int64_t complete = final_step_;
   for (std::size_t t = 0; t < periods_.size(); ++t) {
+    if (!holds_back_[t]) continue;
     // The latest sample at step s covers steps up to s + P − 1 (the producer's next is s + P).
     const std::int64_t covered =
         latest_[t] < 0 ? -1 : latest_[t] + static_cast<std::int64_t>(periods_[t]) - 1;

@@ -45,6 +45,7 @@ struct ParticipantRecord {
   SteadyClock::time_point last_heard;
   std::string lost_how;           // why it counts as lost
   bool seen_by_launcher = false;  // maglev-run saw it die or stop (lost_how says how)
+  bool dropped = false;           // an observer that failed or was lost: the run went on
 };
 
 double seconds_since(SteadyClock::time_point t) {
@@ -204,7 +205,8 @@ class Clock final {
 
   std::int64_t min_completed_locked() const {
     std::int64_t minimum = options_.final_step;
-    for (const auto& [name, record] : table_) minimum = std::min(minimum, record.completed);
+    for (const auto& [name, record] : table_)
+      if (!record.dropped) minimum = std::min(minimum, record.completed);
     return minimum;
   }
 
@@ -336,8 +338,11 @@ class Clock final {
 
   // A participant that failed or went silent ends the run, named; `started` says whether
   // step 0 was granted (the message says before the start, or at which step).
+  // An observer (a shadow) that fails once the run has started is dropped instead: it changes
+  // no sample, and the run it watches must not be lost with it.
   std::optional<int> abort_on_failed_participant_locked(bool started, nlohmann::json& result) {
-    for (const auto& [name, record] : table_) {
+    for (auto& [name, record] : table_) {
+      if (record.dropped) continue;
       std::string reason;
       if (record.state == control::FAILED) {
         reason = "participant '" + name + "' failed" + (started ? "" : " before the start") + ": " +
@@ -353,6 +358,13 @@ class Clock final {
                           : std::string("before the start")) +
                  " (" + record.lost_how + ")";
       } else {
+        continue;
+      }
+      if (started && options_.observers.count(name) > 0) {
+        record.dropped = true;
+        spdlog::warn("observer {}; the run goes on without it",
+                     reason.substr(std::string("participant ").size()));
+        result["dropped_observers"][name] = reason;
         continue;
       }
       abort_locked(reason, result);
@@ -424,7 +436,8 @@ class Clock final {
   int abort_stalled_locked(std::int64_t minimum, nlohmann::json& result) {
     std::string slowest;
     for (const auto& [name, record] : table_)
-      if (record.completed == minimum) slowest += (slowest.empty() ? "" : ", ") + name;
+      if (!record.dropped && record.completed == minimum)
+        slowest += (slowest.empty() ? "" : ", ") + name;
     abort_locked("run stalled at step " + std::to_string(minimum + 1) + " for " +
                      std::to_string(static_cast<int>(options_.stall_timeout_s)) +
                      " s; slowest: " + slowest,
@@ -450,7 +463,7 @@ class Clock final {
         return ExitCode::kExitInterrupted;
       }
       const bool all_done = std::all_of(table_.begin(), table_.end(), [](const auto& entry) {
-        return entry.second.state == control::DONE;
+        return entry.second.state == control::DONE || entry.second.dropped;
       });
       if (all_done) return std::nullopt;
       const std::int64_t minimum = min_completed_locked();
@@ -486,6 +499,7 @@ class Clock final {
       if (!partial.is_null()) partials.emplace_back(name, std::move(partial));
     };
     for (const auto& [name, record] : table_) {
+      if (record.dropped) continue;  // result["dropped_observers"] says why
       auto partial = record.summary_json.empty() ? nlohmann::json()
                                                  : nlohmann::json::parse(record.summary_json);
       // A group's members are reported as if each had been a process of its own.
@@ -525,7 +539,7 @@ class Clock final {
       heartbeat_locked();
       std::string unheard;
       for (const auto& [name, record] : table_)
-        if (record.seen && !record.lost && record.state != control::FAILED &&
+        if (record.seen && !record.lost && !record.dropped && record.state != control::FAILED &&
             record.state != control::DONE && record.state != control::ABORTED)
           unheard += (unheard.empty() ? "" : ", ") + name;
       if (unheard.empty()) return;

@@ -58,7 +58,10 @@ class Supervisor {
 
   Outcome run() {
     for (const auto& command : options_.services) start(command, services_, false);
-    for (const auto& command : options_.processes) start(command, processes_, true);
+    for (const auto& command : options_.processes) {
+      if (command.observer) observers_.insert(command.name);
+      start(command, processes_, true);
+    }
     while (!streams_.empty() || any_running(processes_) || any_running(services_)) {
       pump_output();
       reap();
@@ -148,8 +151,12 @@ class Supervisor {
         if (child->name() == kClockName) kill_the_unresponsive();
         if (!abnormal(*child) && !exit_deadline_) exit_deadline_ = SteadyClock::now() + kExitGrace;
         if (abnormal(*child) && !stopping_ && !interrupted_ &&
-            hung_at_exit_.count(child.get()) == 0)
-          on_abnormal_exit(*child);
+            hung_at_exit_.count(child.get()) == 0) {
+          if (observers_.count(child->name()) > 0)
+            on_observer_exit(*child);
+          else
+            on_abnormal_exit(*child);
+        }
       }
     }
   }
@@ -173,6 +180,17 @@ class Supervisor {
                                     child.exit_code() == ExitCode::kExitAborted;
     if (!reported) on_lost(child, child.describe_exit());
     if (!stop_deadline_) stop_deadline_ = SteadyClock::now() + kStopGrace;
+  }
+
+  // An observer (a shadow plant) changes no sample: the run goes on without it. The clock
+  // drops it too (told here when it died without saying why).
+  void on_observer_exit(const ChildProcess& child) {
+    dropped_observers_.insert(&child);
+    progress_.print_line("maglev-run: observer " + child.name() + " ended (" +
+                         child.describe_exit() + "); the run goes on without it");
+    ChildProcess* clock = running_clock();
+    if (options_.clock_here && clock != nullptr)
+      clock->tell_lost(child.name(), child.describe_exit());
   }
 
   // A child stopped by a signal (SIGSTOP: frozen) is lost like a dead one, at once instead
@@ -304,7 +322,7 @@ class Supervisor {
   const ChildProcess* culprit() const {
     if (first_lost_ != nullptr) return first_lost_;
     const auto failed = [&](const ChildProcess* c) {
-      return abnormal(*c) && hung_at_exit_.count(c) == 0;
+      return abnormal(*c) && hung_at_exit_.count(c) == 0 && dropped_observers_.count(c) == 0;
     };
     for (const auto* c : exit_order_)
       if (c->name() != kClockName && failed(c) && c->exit_code() != ExitCode::kExitAborted &&
@@ -364,8 +382,10 @@ class Supervisor {
   std::map<int, std::pair<ChildProcess*, std::unique_ptr<LineBuffer>>> streams_;
   std::vector<const ChildProcess*> exit_order_;
   std::set<const ChildProcess*> stopped_by_launcher_;
-  std::set<const ChildProcess*> hung_at_exit_;  // killed after the run had ended well
-  const ChildProcess* first_lost_ = nullptr;    // the first seen dying or stopped unannounced
+  std::set<const ChildProcess*> hung_at_exit_;       // killed after the run had ended well
+  std::set<std::string> observers_;                  // from the commands
+  std::set<const ChildProcess*> dropped_observers_;  // observers that ended abnormally
+  const ChildProcess* first_lost_ = nullptr;         // the first seen dying or stopped unannounced
   std::map<const ChildProcess*, std::string> stopped_how_;  // "stopped by signal 19 (...)"
   std::optional<SteadyClock::time_point> terminate_at_;
   bool stopping_ = false;

@@ -104,6 +104,7 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
     const std::string executable = layout.group(name) ? std::string(participant::kGroupProgram)
                                                       : plan.participant(name).executable;
     Command command{name, {(request.bin_dir / executable).string()}};
+    command.observer = !layout.group(name) && plan.participant(name).observer;
     command.argv.insert(command.argv.end(), common.begin(), common.end());
     command.argv.insert(command.argv.end(), {"--participant", name});
     if (const auto own = request.process_options.find(name); own != request.process_options.end())

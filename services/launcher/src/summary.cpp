@@ -58,6 +58,10 @@ std::string format_summary(const nlohmann::json& result) {
                           fault.value("detail", std::string("?")), number(fault, "start_s"), until);
     }
   }
+  if (result.contains("dropped_observers"))
+    for (const auto& [name, why] : result["dropped_observers"].items())
+      text += fmt::format("  observer {} left the run (the run went on without it): {}\n", name,
+                          why.get<std::string>());
   if (metrics.contains("recording")) {
     const auto& recording = metrics["recording"];
     text += fmt::format("  recording: {} ({:.0f} messages, {:.0f} missed, {:.1f} kB)\n",
@@ -72,7 +76,7 @@ nlohmann::json summary_json(const nlohmann::json& result) {
   for (const char* key :
        {"scenario", "mode", "run_id", "status", "message", "failed_participant", "steps",
         "sim_time_s", "wall_time_s", "steps_per_s", "real_time_factor", "digest", "ready_after_s",
-        "participants", "metrics", "realtime_clock", "faults"})
+        "participants", "metrics", "realtime_clock", "faults", "dropped_observers"})
     if (result.contains(key)) out[key] = result[key];
   return out;
 }

@@ -68,9 +68,14 @@ struct Residuals {
 };
 
 // The plant, its H-bridges and the shadow side by side for `steps` samples under constant
-// duties; the shadow reads the plant's true field (noise-free sensors).
+// duties; the shadow reads the plant's true field (noise-free sensors), except over the
+// `missed` steps [first, first + count), which it skips as beside a real-time run.
+struct Missed {
+  int first = -1;
+  int count = 0;
+};
 Residuals beside(const maggy::MaggyPlantConfig& plant_config,
-                 const MaggyShadowConfig& shadow_config, int steps) {
+                 const MaggyShadowConfig& shadow_config, int steps, Missed missed = {}) {
   maggy::MaggyPlant plant(plant_config);
   hbridge::HBridgeAmplifier amplifier({});
   MaggyShadow shadow(shadow_config);
@@ -88,7 +93,9 @@ Residuals beside(const maggy::MaggyPlantConfig& plant_config,
     readings.field_t = truth.get<MagnetTruth>().field_t;
     const Signal field = readings;
     const std::array<const Signal*, 2> shadow_in{&duty_signal, &field};
-    const Signal prediction = output_of(shadow, shadow_in, ctx);
+    const bool skipped = k >= missed.first && k < missed.first + missed.count;
+    const Signal prediction =
+        skipped ? Signal(FieldPrediction{}) : output_of(shadow, shadow_in, ctx);
     const auto& p = prediction.get<FieldPrediction>();
     if (p.flags & shadow_status::kStarting) r.starting_at.push_back(k);
     for (std::size_t s = 0; s < p.sensor_count && !(p.flags & shadow_status::kStarting); ++s)
@@ -102,7 +109,7 @@ Residuals beside(const maggy::MaggyPlantConfig& plant_config,
     const Signal currents = output_of(amplifier, duty_in, ctx);
     const std::array<const Signal*, 1> currents_in{&currents};
     plant.advance(ctx, InputFrame(currents_in));
-    shadow.advance(ctx, InputFrame(shadow_in));
+    if (!skipped) shadow.advance(ctx, InputFrame(shadow_in));
   }
   r.rms_t = std::sqrt(sum_sq / static_cast<double>(n));
   r.resets = shadow.resets();
@@ -123,6 +130,18 @@ TEST(MaggyShadow, TheSameModelPredictsTheReadingsToRounding) {
   EXPECT_EQ(r.pulled_back, 50u);  // the first sample, then every 5th (0, 5, ..., 245)
   EXPECT_EQ(r.resets, 0u);
   EXPECT_EQ(r.starting_at, std::vector<int>{0});
+}
+
+// Steps it missed (20 ms: the magnet moved meanwhile) leave its state stale: the first sample
+// after them is taken whole, as at the start.
+TEST(MaggyShadow, AfterStepsItMissedItStartsAgainFromTheReadings) {
+  MaggyShadowConfig config;
+  const Residuals r = beside(offset_plant(), config, 250, {100, 100});
+  EXPECT_EQ(r.starting_at, (std::vector<int>{0, 200}));
+  // Measured: peak 0.017 mT (the velocity is 20 ms old until the next pull-backs), against
+  // 0.32 mT when the stale state is kept.
+  EXPECT_LT(r.peak_t, 0.05e-3) << "rms " << r.rms_t;
+  EXPECT_EQ(r.resets, 0u);
 }
 
 TEST(MaggyShadow, APullBackKeepsADifferentModelNearWhereAnOpenLoopShadowDriftsOff) {

@@ -50,5 +50,31 @@ TEST(StepOrder, CountsWhatNeverArrived) {
   EXPECT_THROW(order.push(0, 8, 0, {}, 0), std::runtime_error);  // out of order
 }
 
+// An observer's topic beside a real-time run is written as it comes and never holds the rest
+// back: the run's recording is complete through its last step even once the observer left.
+TEST(StepOrder, AFollowingTopicNeverHoldsTheOthersBack) {
+  StepOrder order({1, 1}, 3);
+  order.follow_only(1);
+  std::vector<Written> written;
+  const auto emit = [&](std::size_t t, std::uint64_t step, std::int64_t,
+                        std::span<const std::uint8_t>, std::uint64_t) {
+    written.push_back({t, step});
+  };
+  order.push(1, 0, 0, {1}, 0);
+  order.push(0, 0, 0, {1}, 0);
+  order.push(0, 1, 0, {1}, 0);
+  order.drain(emit);
+  EXPECT_EQ(order.complete_through(), 1);  // topic 1 has nothing of step 1: no matter
+  order.push(1, 1, 0, {1}, 0);             // late: written at the next drain
+  order.push(0, 2, 0, {1}, 0);
+  order.push(0, 3, 0, {1}, 0);
+  order.drain(emit);
+  EXPECT_EQ(order.complete_through(), 3);  // the observer left after step 1
+  ASSERT_EQ(written.size(), 6u);
+  EXPECT_EQ(written[1].topic, 1u);
+  EXPECT_EQ(written[3].topic, 1u);
+  EXPECT_EQ(written[3].step, 1u);
+}
+
 }  // namespace
 }  // namespace maglev::recording

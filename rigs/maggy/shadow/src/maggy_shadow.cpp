@@ -73,7 +73,10 @@ MaggyShadow::MaggyShadow(MaggyShadowConfig config)
                                 " field sensors");
 }
 
-void MaggyShadow::output(const StepContext&, const InputFrame& in, OutputFrame& out) {
+void MaggyShadow::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
+  // After steps it missed (beside a real-time run it skips what it falls behind on) its state
+  // is stale by them: this sample's readings are taken whole, as at the start.
+  if (next_time_ns_ && ctx.time_ns != *next_time_ns_) fit_whole_ = true;
   const FieldReadings& measured = in.get(port_.field_in);
   const auto& sensors = config_.params.field_sensor_positions_m;
   // The prediction of this step's readings: the shadow's state with the currents held over the
@@ -159,6 +162,7 @@ void MaggyShadow::advance(const StepContext& ctx, const InputFrame& in) {
     held_currents_[i] = channels_[i].step(duties.duty[i], ctx.period_s()).mean_current_a;
   state_.x = model_.advance(state_.x, held_currents_, ctx.period_s(), config_.substeps);
   ++samples_;
+  next_time_ns_ = ctx.time_ns + ctx.period_ns;
   restarted_ = !in_range();
   if (!restarted_) return;
   // Out of the model's range: start again from the rest state; the next sample's readings

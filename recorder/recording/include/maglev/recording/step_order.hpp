@@ -25,6 +25,9 @@ class StepOrder {
             std::vector<std::uint8_t> cdr, std::uint64_t publish_time_ns);
   // Emits, in canonical order, every buffered sample of a step that is now complete.
   void drain(const Emit& emit);
+  // `topic` is recorded as its samples come but never holds the others back: an observer's (a
+  // shadow's) beside a real-time run, which may fall behind, skip steps or leave the run.
+  void follow_only(std::size_t topic) { holds_back_.at(topic) = false; }
   // Every step <= this is complete (−1: none).
   std::int64_t complete_through() const;
   // The latest step any topic has a sample of (complete or not), -1 before the first.
@@ -44,6 +47,7 @@ class StepOrder {
   std::vector<std::uint32_t> periods_;
   std::vector<std::deque<Sample>> pending_;
   std::vector<std::int64_t> latest_;
+  std::vector<bool> holds_back_;
   std::int64_t final_step_;
   std::uint64_t missed_ = 0;
 };

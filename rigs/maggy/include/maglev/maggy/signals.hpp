@@ -47,8 +47,8 @@ struct FieldReadings {
 namespace shadow_status {
 inline constexpr std::uint32_t kPulledBack = 1;  // the shadow's pose was pulled toward the rig's
 inline constexpr std::uint32_t kReset = 2;       // it had left the model's range: restarted
-// No prediction yet (the first sample, the first after a reset): the pose is taken whole from
-// this sample's readings, and the residuals are 0.
+// No prediction yet (the first sample, the first after a reset or after steps it missed): the
+// pose is taken whole from this sample's readings, and the residuals are 0.
 inline constexpr std::uint32_t kStarting = 4;
 }  // namespace shadow_status
 

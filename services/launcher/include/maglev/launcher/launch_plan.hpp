@@ -23,6 +23,7 @@ inline constexpr const char* kDiscoveryServerName = "discovery-server";
 struct Command {
   std::string name;  // a participant's name, "clock" or "discovery-server"
   std::vector<std::string> argv;
+  bool observer = false;  // a participant beside the run (a shadow): its failure fails nothing
 };
 
 struct LaunchRequest {

@@ -91,8 +91,9 @@ class MaggyShadow final : public Component {
   maggy::MagnetStateVector rest_;            // at the equilibrium: where a reset starts from
   maggy::SolenoidCurrents held_currents_{};  // the mean over the previous step
   std::uint64_t samples_ = 0;
-  bool fit_whole_ = true;   // the first sample, and the first after a restart
-  bool restarted_ = false;  // at the end of the previous step
+  bool fit_whole_ = true;  // the first sample, and the first after a restart or a gap
+  std::optional<std::int64_t> next_time_ns_;  // the step after the last one advanced
+  bool restarted_ = false;                    // at the end of the previous step
   std::uint64_t resets_ = 0;
   Ports port_;
 };
