@@ -823,7 +823,7 @@ TEST(Rig, CalibrationFromAnEmulatedRunLowersTheShadowsResiduals) {
 // coils differ from the model too (L +15 %, radius factor 1.05:
 // scenarios/maggy_rig_perturbed_coils.json), the excitation's duty steps let maglev-calibrate
 // fit L and the radius factor beside J, R and an offset, each within 4 standard errors of the
-// emulator's truth (measured by hand: 0.1, 0.4, 0.2, 0.5 and 1.1 of them), and write them into
+// emulator's truth (measured by hand: 0.4, 0.4, 0.2, 0.5 and 1.1 of them), and write them into
 // the fitted shadow.
 TEST(Rig, AnIdentificationRunOnTheEmulatorGivesTheCoilsInductanceAndRadiusFactor) {
   TempDir dir;

@@ -195,15 +195,28 @@ TEST(StepEngine, AnOutputThatIsNotSetIsAnError) {
 namespace maglev {
 namespace {
 
+// A real-time engine (it skips what never came) over steps 0..20, all granted, listing the
+// steps it published.
+struct SkippingRun {
+  static StepEngineConfig config() {
+    StepEngineConfig c{1, 1, 20, {1}};
+    c.skip_missing_steps = true;
+    return c;
+  }
+  explicit SkippingRun(Component& component)
+      : engine(component, config(), [this](std::size_t, const StepContext& ctx, const Signal&) {
+          steps.push_back(ctx.step);
+        }) {
+    engine.grant_through(20);
+  }
+  std::vector<std::uint64_t> steps;
+  StepEngine engine;
+};
+
 TEST(StepEngine, RealTimeSkipsStepsWhoseSamplesNeverCame) {
   Probe probe(true);
-  std::vector<std::uint64_t> steps;
-  StepEngineConfig config{1, 1, 20, {1}};
-  config.skip_missing_steps = true;
-  StepEngine engine(probe, config, [&](std::size_t, const StepContext& ctx, const Signal&) {
-    steps.push_back(ctx.step);
-  });
-  engine.grant_through(20);
+  SkippingRun run(probe);
+  auto& [steps, engine] = run;
   engine.push_input(0, 0, reading(1));
   engine.push_input(0, 1, reading(1));
   engine.push_input(0, 4, reading(1));  // 2 and 3 lost on the line
@@ -218,13 +231,8 @@ TEST(StepEngine, RealTimeSkipsStepsWhoseSamplesNeverCame) {
 // failing the run (a shadow beside the rig missed one of its duties).
 TEST(StepEngine, RealTimeSkipsAnAdvanceWhoseSampleNeverCame) {
   Probe probe(true, Feedthrough::kNone);
-  std::vector<std::uint64_t> steps;
-  StepEngineConfig config{1, 1, 20, {1}};
-  config.skip_missing_steps = true;
-  StepEngine engine(probe, config, [&](std::size_t, const StepContext& ctx, const Signal&) {
-    steps.push_back(ctx.step);
-  });
-  engine.grant_through(20);
+  SkippingRun run(probe);
+  auto& [steps, engine] = run;
   engine.push_input(0, 0, reading(10));
   engine.push_input(0, 1, reading(11));
   engine.run();  // step 2's output is published; its advance waits for its sample
