@@ -338,8 +338,9 @@ class Clock final {
 
   // A participant that failed or went silent ends the run, named; `started` says whether
   // step 0 was granted (the message says before the start, or at which step).
-  // An observer (a shadow) that fails once the run has started is dropped instead: it changes
-  // no sample, and the run it watches must not be lost with it.
+  // An observer (a shadow) that fails once a real-time run has started is dropped instead: it
+  // changes no sample, and the rig run it watches must not be lost with it. (In lockstep it
+  // paces the run like anyone, and the recording waits for its samples.)
   std::optional<int> abort_on_failed_participant_locked(bool started, nlohmann::json& result) {
     for (auto& [name, record] : table_) {
       if (record.dropped) continue;
@@ -360,7 +361,7 @@ class Clock final {
       } else {
         continue;
       }
-      if (started && options_.observers.count(name) > 0) {
+      if (started && options_.real_time && options_.observers.count(name) > 0) {
         record.dropped = true;
         spdlog::warn("observer {}; the run goes on without it",
                      reason.substr(std::string("participant ").size()));

@@ -202,6 +202,12 @@ class Supervisor {
     if (stopping_ || interrupted_) return;
     const std::string why =
         "stopped by signal " + std::to_string(stop_signal) + " (" + strsignal(stop_signal) + ")";
+    if (observers_.count(child.name()) > 0) {
+      // A frozen observer holds nothing up: it is killed, and leaves the run when reaped.
+      progress_.print_line("maglev-run: observer " + child.name() + " " + why + "; killing it");
+      child.send_signal(SIGKILL);
+      return;
+    }
     stopped_how_[&child] = why;
     on_lost(child, why);
     child.send_signal(SIGCONT);

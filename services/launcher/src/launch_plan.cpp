@@ -6,6 +6,7 @@
 #include "maglev/deployment/dds_settings.hpp"
 #include "maglev/participant/participant_main.hpp"
 #include "maglev/runtime/cli.hpp"
+#include "maglev/scenario/scenario.hpp"
 
 namespace maglev::launcher {
 
@@ -99,12 +100,13 @@ LaunchPlan make_launch_plan(const scenario::LoadedScenario& loaded,
       clock.argv.insert(clock.argv.end(), {"--ready-timeout", *request.ready_timeout});
     launch.clock = std::move(clock);
   }
+  const bool real_time = scenario::effective_lockstep(loaded.scenario).real_time;
   for (const auto& name : layout.processes()) {
     if (!runs_here(name) || request.skip.count(name) > 0) continue;
     const std::string executable = layout.group(name) ? std::string(participant::kGroupProgram)
                                                       : plan.participant(name).executable;
     Command command{name, {(request.bin_dir / executable).string()}};
-    command.observer = !layout.group(name) && plan.participant(name).observer;
+    command.observer = real_time && !layout.group(name) && plan.participant(name).observer;
     command.argv.insert(command.argv.end(), common.begin(), common.end());
     command.argv.insert(command.argv.end(), {"--participant", name});
     if (const auto own = request.process_options.find(name); own != request.process_options.end())

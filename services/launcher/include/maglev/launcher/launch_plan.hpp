@@ -23,7 +23,9 @@ inline constexpr const char* kDiscoveryServerName = "discovery-server";
 struct Command {
   std::string name;  // a participant's name, "clock" or "discovery-server"
   std::vector<std::string> argv;
-  bool observer = false;  // a participant beside the run (a shadow): its failure fails nothing
+  // An observer (a shadow) beside a real-time run: its failure fails nothing. In lockstep it
+  // paces the run like any participant, and its failure is the run's.
+  bool observer = false;
 };
 
 struct LaunchRequest {
