@@ -349,8 +349,9 @@ int run(int argc, char** argv) {
   Arguments args;
   CLI::App app(
       "Fits a model's parameters to a recorded run: the bogie's k1, k2 (seed 000 Eq. 2), damping "
-      "and mass from its gap readings; Maggy's magnet polarisation, coil resistance and field "
-      "sensor offsets and gains from its field readings.",
+      "and mass from its gap readings; Maggy's magnet polarisation, coil resistance and "
+      "inductance, solenoid radius factor and field sensor offsets and gains from its field "
+      "readings.",
       "maglev-calibrate");
   app.add_option("RECORDING", args.recording, "the recorded run (MCAP)")->required();
   std::string bogie_names;
@@ -358,8 +359,8 @@ int run(int argc, char** argv) {
     bogie_names += (bogie_names.empty() ? "" : ", ") + name;
   app.add_option("--fit", args.fit,
                  "parameters to fit, comma-separated. Bogie: " + bogie_names +
-                     ". Maggy: polarisation, coil_r, offsets (or offset1_x ... offset3_z), gains "
-                     "(or gain1 ... gain3)")
+                     ". Maggy: polarisation, coil_r, coil_l, radius_factor, offsets (or "
+                     "offset1_x ... offset3_z), gains (or gain1 ... gain3)")
       ->required()
       ->delimiter(',');
   app.add_option("--model", args.model,
