@@ -172,6 +172,39 @@ TEST(Maggy, AnExcitedHoverStaysUpAndMovesTheMagnet) {
   EXPECT_GT(z_rms, 2.0 * plain_z_rms) << z_rms << " against " << plain_z_rms;
 }
 
+// Lookahead (issue 13): a controller designed with a one-sample compute delay publishes step
+// k's command before step k's readings arrive, and the samples are the same distributed as
+// fused; the magnet still hovers.
+TEST(Maggy, AComputeDelayRunsAheadWithTheSameSamples) {
+  TempDir dir;
+  const auto design = dir.path("delayed.design.json");
+  std::string text =
+      scenario_variant(source_dir() / "scenarios" / "maggy_hover.pbtxt",
+                       {{"design_file", "\"" + design.string() + "\""}, {"duration_s", "0.5"}});
+  const auto at = text.find("  maggy_controller {\n");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 21, "    compute_delay_samples: 1\n");
+  const auto file = dir.write("delayed.pbtxt", text);
+  const auto d = run_command({bin("maglev-design"), "--scenario", file.string()}, seconds(120));
+  ASSERT_EQ(d.exit_code, 0) << d.out << d.err;
+  const auto r =
+      run_command({bin("maglev-run"), file.string(), "--domain", std::to_string(test_domain(74)),
+                   "--summary-json", dir.path("d.json").string()},
+                  seconds(180));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = read_json(dir.path("d.json"));
+  EXPECT_EQ(fused_digest(file, dir), summary["digest"]);
+  EXPECT_LT(summary["metrics"]["magnet"]["lateral"]["peak"].get<double>(), 5e-3);
+
+  // A design made for another delay than the scenario declares is refused, by name.
+  const auto other =
+      dir.write("other.pbtxt", scenario_variant(file, {{"compute_delay_samples", "2"}}));
+  const auto refused = run_command({bin("maglev-run"), other.string(), "--fused"}, seconds(60));
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.err.find("the design was made for compute_delay_samples 1"), std::string::npos)
+      << refused.err;
+}
+
 TEST(Maggy, RecoversFromALateralImpulse) {
   TempDir dir;
   const auto file = designed(dir, "maggy_impulse");

@@ -225,6 +225,9 @@ void check_maggy_controller_kind(const MaggyController& c, const registry::KindC
     check.non_negative(key, "start_s", e.start_s());
     if (e.has_duration_s()) check.positive(key, "duration_s", e.duration_s());
   }
+  if (c.open_loop() && !c.has_excitation())
+    check.error(join_path(context.key, "open_loop"),
+                "an open-loop controller publishes its excitation alone: expected an excitation");
 }
 
 void check_rig_bridge_kind(const RigBridge& bridge, const registry::KindContext& context,

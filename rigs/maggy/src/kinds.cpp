@@ -46,10 +46,12 @@ void register_kinds(registry::Registry& registry) {
       check_hbridge_kind));
   registry.add_kind(make_kind<sc::MaggyController>(
       "maggy_controller", "maglev-controller",
-      // Without the design file: the ports depend only on the estimator mode.
+      // Without the design file: the ports depend on the estimator mode and on whether the
+      // command is known before the step's readings.
       [](const sc::MaggyController& config, const KindContext&) {
-        return list_ports(&maggy_controller::MaggyController::declare_ports,
-                          estimator_mode(config));
+        return list_ports(
+            &maggy_controller::MaggyController::declare_ports, estimator_mode(config),
+            maggy_controller::commands_ahead(config.open_loop(), config.compute_delay_samples()));
       },
       [](const sc::MaggyController& config, const KindContext& context) {
         return std::make_unique<maggy_controller::MaggyController>(to_maggy_controller_config(

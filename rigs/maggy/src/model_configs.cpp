@@ -136,6 +136,8 @@ maggy_controller::MaggyControllerConfig to_maggy_controller_config(
           out.start_sample + static_cast<std::uint64_t>(std::llround(e.duration_s() / period_s));
     out.seed = derive_seed(scenario_seed, participant_name, 1);  // 0 is the sensors' stream
   }
+  config.open_loop = controller.open_loop();
+  config.declared_delay_samples = controller.compute_delay_samples();
   return config;
 }
 

@@ -147,6 +147,37 @@ TEST(MaggyController, AnExcitationIsAddedToTheDutyTheEstimatorSees) {
   EXPECT_TRUE(feedback);
 }
 
+// Open loop (a run with the magnet off the rig): the duties are the excitation's alone,
+// whatever the readings say, and zero outside its window; without one it is refused.
+TEST(MaggyController, OpenLoopPublishesTheExcitationAlone) {
+  MaggyControllerConfig config = config_for(v2());
+  config.open_loop = true;
+  EXPECT_THROW(MaggyController{config}, std::invalid_argument);
+  config.excitation.amplitude_duty = 400;
+  config.excitation.seed = 5;
+  config.excitation.start_sample = 2;
+  config.excitation.end_sample = 40;
+  MaggyController open(config);
+  // Readings far from the hover point: a closed loop would answer them.
+  const Signal readings = readings_at(v2(), lateral(3e-3));
+  const std::array<const Signal*, 1> inputs{&readings};
+  StepContext ctx;
+  ctx.period_ns = static_cast<std::int64_t>(std::llround(v2().sample_period_s * 1e9));
+  std::array<Signal, 1> outputs{};
+  std::array<std::uint8_t, 1> written{};
+  OutputFrame out(outputs, written);
+  for (std::uint64_t k = 0; k < 45; ++k) {
+    ctx.step = k;
+    ctx.time_ns = static_cast<std::int64_t>(k) * ctx.period_ns;
+    open.output(ctx, InputFrame(inputs), out);
+    const auto added = config.excitation.at(k);
+    for (std::size_t s = 0; s < 4; ++s) {
+      EXPECT_EQ(outputs[0].get<PwmDuties>().duty[s], static_cast<std::int16_t>(added[s])) << k;
+      EXPECT_EQ(std::abs(added[s]), k >= 2 && k < 40 ? 400.0 : 0.0) << k;
+    }
+  }
+}
+
 TEST(MaggyControlLaw, AtTheEquilibriumCommandsNothing) {
   MaggyControlLaw law(config_for(v2()));
   for (int k = 0; k < 10; ++k) {
@@ -226,6 +257,39 @@ TEST(MaggyControlLaw, ComputationDelayPublishesCommandsLater) {
   for (int j = 0; j < 4; ++j)
     EXPECT_EQ(published[2].duty[static_cast<std::size_t>(j)], std::round(first(j)));
   EXPECT_LT(published[2].duty[0], 0);
+}
+
+// With a delay the component's inputs are not direct feedthrough: output(k) publishes c_{k−D}
+// before step k's readings, advance(k) takes them; the duties are the law's, sample for sample.
+TEST(MaggyController, WithAComputeDelayItPublishesAheadTheLawsCommands) {
+  DesignOptions options;
+  options.compute_delay_samples = 2;
+  const ControllerDesign d = design_controller(maggy::maggy_v2_parameters(), {}, options);
+  MaggyControllerConfig config = config_for(d);
+  MaggyController ahead(config);
+  EXPECT_EQ(ahead.inputs()[0].feedthrough, Feedthrough::kNone);
+  MaggyController direct(config_for(v2()));
+  EXPECT_EQ(direct.inputs()[0].feedthrough, Feedthrough::kDirect);
+  MaggyControlLaw law(config);
+  StepContext ctx;
+  ctx.period_ns = static_cast<std::int64_t>(std::llround(d.sample_period_s * 1e9));
+  std::array<Signal, 1> outputs{};
+  std::array<std::uint8_t, 1> written{};
+  OutputFrame out(outputs, written);
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    ctx.step = k;
+    ctx.time_ns = static_cast<std::int64_t>(k) * ctx.period_ns;
+    const FieldReadings r =
+        readings_at(d, lateral(0.4e-3 * std::cos(0.3 * static_cast<double>(k))));
+    const Signal readings = r;
+    const std::array<const Signal*, 1> inputs{&readings};
+    ahead.output(ctx, InputFrame({}), out);  // no readings of step k yet
+    EXPECT_EQ(outputs[0].get<PwmDuties>().duty, law.update(r).duty) << k;
+    ahead.advance(ctx, InputFrame(inputs));
+  }
+  // A scenario that declares another delay than its design's is refused.
+  config.declared_delay_samples = 1;
+  EXPECT_THROW(MaggyController{config}, std::invalid_argument);
 }
 
 TEST(MaggyControlLaw, FullStateModeUsesTheTruth) {

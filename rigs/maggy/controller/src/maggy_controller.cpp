@@ -181,20 +181,36 @@ PwmDuties MaggyControlLaw::command() {
   return published;
 }
 
-MaggyController::Ports MaggyController::declare_ports(PortList& ports, EstimatorMode mode) {
-  Ports declared{ports.input<FieldReadings>(topics::kMaggyField), std::nullopt,
+MaggyController::Ports MaggyController::declare_ports(PortList& ports, EstimatorMode mode,
+                                                      bool ahead) {
+  const Feedthrough feedthrough = ahead ? Feedthrough::kNone : Feedthrough::kDirect;
+  Ports declared{ports.input<FieldReadings>(topics::kMaggyField, feedthrough), std::nullopt,
                  ports.output<PwmDuties>(topics::kMaggyPwm)};
   if (mode == EstimatorMode::kFullState)
-    declared.truth_in = ports.input<MagnetTruth>(topics::kMaggyTruth);
+    declared.truth_in = ports.input<MagnetTruth>(topics::kMaggyTruth, feedthrough);
   return declared;
 }
 
 MaggyController::MaggyController(const MaggyControllerConfig& config)
     : law_(config),
       excitation_(config.excitation),
-      port_(declare_ports(mutable_ports(), config.mode)) {}
+      open_loop_(config.open_loop),
+      ahead_(commands_ahead(config.open_loop, config.declared_delay_samples.value_or(
+                                                  config.design.compute_delay_samples))),
+      port_(declare_ports(mutable_ports(), config.mode, ahead_)) {
+  if (open_loop_ && excitation_.amplitude_duty == 0.0)
+    throw std::invalid_argument(
+        "maggy controller: open loop publishes the excitation alone, and there is none");
+  if (!open_loop_ && config.declared_delay_samples &&
+      config.design.compute_delay_samples != *config.declared_delay_samples)
+    throw std::invalid_argument("maggy controller: the design was made for compute_delay_samples " +
+                                std::to_string(config.design.compute_delay_samples) +
+                                ", the scenario declares " +
+                                std::to_string(*config.declared_delay_samples) +
+                                ": write it again with maglev-design --scenario THIS_SCENARIO");
+}
 
-void MaggyController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
+PwmDuties MaggyController::update(const StepContext& ctx, const InputFrame& in) {
   const double designed_s = law_.design().sample_period_s;
   if (std::abs(ctx.period_s() - designed_s) > 1e-6 * designed_s)
     throw ModelError("maggy controller: designed for a " + std::to_string(designed_s * 1e6) +
@@ -203,9 +219,27 @@ void MaggyController::output(const StepContext& ctx, const InputFrame& in, Outpu
   if (excitation_.amplitude_duty != 0.0)
     law_.set_excitation(excitation_.at(static_cast<std::uint64_t>(ctx.time_ns / ctx.period_ns)));
   // Full-state mode is the one that declared the truth input.
-  const PwmDuties duties = port_.truth_in ? law_.update_full_state(in.get(*port_.truth_in))
-                                          : law_.update(in.get(port_.field_in));
-  out.set(port_.duty_out, duties);
+  return port_.truth_in ? law_.update_full_state(in.get(*port_.truth_in))
+                        : law_.update(in.get(port_.field_in));
+}
+
+void MaggyController::output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) {
+  if (open_loop_) {
+    const auto added = excitation_.at(static_cast<std::uint64_t>(ctx.time_ns / ctx.period_ns));
+    PwmDuties duties;
+    const double limit = law_.design().duty_limit;
+    for (std::size_t s = 0; s < kSolenoids; ++s)
+      duties.duty[s] = static_cast<std::int16_t>(std::clamp(std::round(added[s]), -limit, limit));
+    out.set(port_.duty_out, duties);
+  } else if (ahead_) {
+    out.set(port_.duty_out, law_.next_published());
+  } else {
+    out.set(port_.duty_out, update(ctx, in));
+  }
+}
+
+void MaggyController::advance(const StepContext& ctx, const InputFrame& in) {
+  if (ahead_ && !open_loop_) update(ctx, in);
 }
 
 }  // namespace maglev::maggy_controller

@@ -48,7 +48,20 @@ struct MaggyControllerConfig {
   EstimatorMode mode = EstimatorMode::kFieldSensors;
   StartEstimate start = StartEstimate::kFitPosition;
   PrbsExcitation excitation;  // none by default
+  // No feedback: the component publishes the excitation alone (a run without the magnet, whose
+  // readings calibrate the sensors apart from it: maggy_shadow/maggy_calibration.hpp).
+  bool open_loop = false;
+  // The scenario's compute_delay_samples, which sets the ports before the design is read: the
+  // design must have been made for it (maglev-design --scenario). Unset: the design's.
+  std::optional<std::uint32_t> declared_delay_samples;
 };
+
+// Step k's command needs none of step k's inputs: it was computed D ≥ 1 periods earlier
+// (p_k = c_{k−D}), or there is no feedback. The inputs are then read after the output
+// (Feedthrough::kNone), and the command goes out as soon as the step is granted (lookahead).
+inline bool commands_ahead(bool open_loop, std::uint32_t compute_delay_samples) {
+  return open_loop || compute_delay_samples > 0;
+}
 
 // The control law without the component wrapper.
 class MaggyControlLaw {
@@ -62,6 +75,8 @@ class MaggyControlLaw {
   // Duty counts added to the next command before it is rounded and clamped (an
   // identification run's excitation); the estimator then sees what was published.
   void set_excitation(const std::array<double, kSolenoids>& added) { excitation_ = added; }
+  // With a delay D ≥ 1: what the next update will publish (c_{k−D}), known before y_k.
+  const PwmDuties& next_published() const { return publish_line_.front(); }
 
   // Estimated design state ξ̂ (absolute: x0 + deviation), after the last update.
   Eigen::VectorXd estimate() const { return design_.x0 + estimate_; }
@@ -100,6 +115,9 @@ class MaggyControlLaw {
 
 // Inputs: FieldReadings on maggy/field (direct feedthrough) and, in full-state mode,
 // MagnetTruth on maggy/truth (direct feedthrough). Output: PwmDuties on maggy/pwm_command.
+// Open loop, the readings still pace it but the duties are the excitation's alone. With
+// commands_ahead the inputs are not direct feedthrough: output(k) publishes c_{k−D} and
+// advance(k) takes y_k into the estimate (the same samples as computing both in output).
 class MaggyController final : public Component {
  public:
   struct Ports {
@@ -107,14 +125,21 @@ class MaggyController final : public Component {
     std::optional<InputPort<MagnetTruth>> truth_in;  // full-state mode only
     OutputPort<PwmDuties> duty_out;
   };
-  static Ports declare_ports(PortList& ports, EstimatorMode mode);
+  static Ports declare_ports(PortList& ports, EstimatorMode mode, bool ahead);
   explicit MaggyController(const MaggyControllerConfig& config);
   void output(const StepContext& ctx, const InputFrame& in, OutputFrame& out) override;
+  void advance(const StepContext& ctx, const InputFrame& in) override;
   const MaggyControlLaw& law() const { return law_; }
 
  private:
   MaggyControlLaw law_;
+  // The law's period k from the inputs of step k: the duties it publishes for step k + 0 (no
+  // delay) or, ahead, the c_{k−D} output(k) already published.
+  PwmDuties update(const StepContext& ctx, const InputFrame& in);
+
   PrbsExcitation excitation_;
+  bool open_loop_ = false;
+  bool ahead_ = false;
   Ports port_;
 };
 
