@@ -46,6 +46,7 @@ struct Arguments {
   std::optional<std::string> out_scenario;
   std::optional<std::string> plot;
   std::optional<std::string> json;
+  bool no_magnet = false;
 };
 
 // The scenario's bogie plant participant (the only one a fit can be about, for now).
@@ -280,6 +281,16 @@ maggy_shadow::MaggyMeasuredRun maggy_measured_run(const recording::Recording& re
   return run;
 }
 
+// A run under an open-loop controller had the magnet off the rig: it could not have hovered.
+bool recorded_open_loop(const recording::Recording& recording, const std::string& file) {
+  const scenario::LoadedScenario own = scenario::parse_scenario(
+      recording.run_value("scenario"), file + " (its scenario)", scenario::PlanMode::kSkip);
+  return std::any_of(own.scenario.participant().begin(), own.scenario.participant().end(),
+                     [](const scenario::Participant& p) {
+                       return p.has_maggy_controller() && p.maggy_controller().open_loop();
+                     });
+}
+
 int calibrate_maggy(const Arguments& args, const recording::Recording& recording,
                     scenario::LoadedScenario& loaded, const std::string& model_file) {
   std::vector<std::string> names;
@@ -288,9 +299,19 @@ int calibrate_maggy(const Arguments& args, const recording::Recording& recording
   } catch (const std::invalid_argument& error) {
     throw runtime::UsageError(std::string("--fit: ") + error.what());
   }
+  const bool no_magnet = args.no_magnet || recorded_open_loop(recording, args.recording);
+  if (no_magnet && std::find(names.begin(), names.end(), "polarisation") != names.end())
+    throw runtime::UsageError(
+        "--fit: polarisation: the run was recorded without the magnet (" +
+        std::string(args.no_magnet ? "--no-magnet" : "its controller was open loop") +
+        "), whose polarisation is then not in the readings; fit it from a hover run with "
+        "--model set to this fit's --out-scenario");
+  // Without the magnet no pose is fitted, and ten times the samples cost less than the 200
+  // poses of a hover run.
+  const maggy_shadow::MaggyFitOptions options{no_magnet ? 2000u : 200u, !no_magnet};
   const maggy_shadow::MaggyShadowConfig model = maggy_model_of(loaded.scenario);
   const maggy_shadow::MaggyFit fit =
-      maggy_shadow::fit_maggy(model, maggy_measured_run(recording), names);
+      maggy_shadow::fit_maggy(model, maggy_measured_run(recording), names, options);
   const FitReport report{fit.parameters,
                          fit.readings,
                          fit.iterations,
@@ -300,9 +321,11 @@ int calibrate_maggy(const Arguments& args, const recording::Recording& recording
                          1e3,
                          "mT",
                          "t"};
-  print_and_write(report, args,
-                  model_file + fmt::format(", {} samples with their poses", fit.samples),
-                  "field readings");
+  print_and_write(
+      report, args,
+      model_file + fmt::format(", {} samples{}", fit.samples,
+                               no_magnet ? ", the magnet off the rig" : " with their poses"),
+      "field readings");
   if (args.out_scenario) {
     scenario::Participant* participant = maggy_model_participant(loaded.scenario);
     if (!participant->has_maggy_shadow())
@@ -370,6 +393,9 @@ int run(int argc, char** argv) {
                  "write the model scenario, fitted (Maggy: into its maggy_shadow participant)")
       ->type_name("FILE");
   app.add_option("--plot", args.plot, "the residuals before and after, as a PNG")->type_name("PNG");
+  runtime::add_flag(app, "--no-magnet", args.no_magnet,
+                    "Maggy: the run was recorded with the magnet off the rig (implied when its "
+                    "controller was open loop): no poses, and no polarisation to fit");
   app.add_option("--json", args.json, "the fit as JSON")->type_name("FILE");
   app.footer("Exit codes: 0 fitted, 2 a bad file, 4 bad usage.");
   if (const auto done = runtime::parse_command_line(app, argc, argv, kExitUsage)) return *done;
@@ -382,6 +408,13 @@ int run(int argc, char** argv) {
                                             scenario::PlanMode::kSkip);
   if (maggy_model_participant(loaded.scenario) != nullptr)
     return calibrate_maggy(args, recording, loaded, model_file);
+  // A rig run's own scenario has the rig and its controller, not a model of them.
+  for (const auto& participant : loaded.scenario.participant())
+    if (participant.has_rig_bridge() || participant.has_maggy_controller())
+      throw runtime::UsageError(model_file +
+                                " has no Maggy model to fit (a maggy_shadow or maggy_plant "
+                                "participant): name one with --model SCENARIO, e.g. "
+                                "scenarios/maggy_rig_emulated_shadow.pbtxt");
 
   const std::vector<std::string>& names = args.fit;
   for (const auto& name : names)

@@ -869,5 +869,84 @@ TEST(Rig, AnIdentificationRunOnTheEmulatorGivesTheCoilsInductanceAndRadiusFactor
   EXPECT_NE(text.find("inductance_h: 0.007"), std::string::npos) << text;
 }
 
+// Offsets apart from J (README "Model against rig"): against an emulator whose every sensor
+// has an offset (scenarios/maggy_rig_perturbed_sensors.json), a run with the magnet off the rig
+// under an open-loop excitation gives the nine offsets, the radius factor and the coils' R and
+// L; a hover run fitted with them in the model then gives J, which the hover run alone loses
+// among the offsets.
+TEST(Rig, ARunWithoutTheMagnetGivesTheOffsetsAndThenAHoverRunGivesThePolarisation) {
+  TempDir dir;
+  const auto design = dir.path("rig.design.json");
+  designed_simulation(dir, design);
+  const auto physics = (source_dir() / "scenarios" / "maggy_rig_perturbed_sensors.json").string();
+  const auto rig_run = [&](const char* scenario, std::vector<std::string> emulator_args, int domain,
+                           const std::filesystem::path& recording) {
+    emulator_args.insert(emulator_args.end(), {"--physics", physics});
+    Emulator emulator(dir, emulator_args);
+    const auto file =
+        dir.write(std::string(scenario) + ".pbtxt",
+                  scenario_variant(source_dir() / "scenarios" / (std::string(scenario) + ".pbtxt"),
+                                   {{"device", "\"" + emulator.link() + "\""},
+                                    {"design_file", "\"" + design.string() + "\""}}));
+    const auto r =
+        run_command({bin("maglev-run"), file.string(), "--domain",
+                     std::to_string(test_domain(domain)), "--record", recording.string()},
+                    seconds(120));
+    const auto report = emulator.stop();
+    if (r.exit_code != 0 && too_busy(report)) return false;
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    return r.exit_code == 0;
+  };
+  const auto calibrate = [&](const std::filesystem::path& recording, const std::string& model,
+                             const char* fit, const std::filesystem::path& out) {
+    const auto json = dir.path(out.stem().string() + ".json");
+    const auto c =
+        run_command({bin("maglev-calibrate"), recording.string(), "--model", model, "--fit", fit,
+                     "--out-scenario", out.string(), "--json", json.string()},
+                    seconds(120));
+    EXPECT_EQ(c.exit_code, 0) << c.out << c.err;
+    return read_json(json);
+  };
+  const auto expect_within = [](const nlohmann::json& fit, const std::string& name, double truth) {
+    const auto& p = fit["parameters"][name];
+    EXPECT_NEAR(p["value"].get<double>(), truth, 4 * p["standard_error"].get<double>())
+        << name << " " << p;
+  };
+
+  const auto no_magnet = dir.path("no_magnet.mcap");
+  if (!rig_run("maggy_rig_emulated_no_magnet", {"--no-magnet"}, 69, no_magnet))
+    GTEST_SKIP() << "the machine was too busy for a real-time rig run";
+  const auto shadow = (source_dir() / "scenarios" / "maggy_rig_emulated_shadow.pbtxt").string();
+  const auto sensors_file = dir.path("fitted_sensors.pbtxt");
+  const auto sensors =
+      calibrate(no_magnet, shadow, "offsets,radius_factor,coil_r,coil_l", sensors_file);
+  const double offsets[3][3] = {{1e-4, -2e-4, 2e-4}, {3e-4, 0.0, -1.5e-4}, {0.0, 2.5e-4, 1e-4}};
+  for (int s = 0; s < 3; ++s)
+    for (int axis = 0; axis < 3; ++axis)
+      expect_within(sensors, "offset" + std::to_string(s + 1) + "_" + "xyz"[axis],
+                    offsets[s][axis]);
+  expect_within(sensors, "radius_factor", 1.05);
+  expect_within(sensors, "coil_r", 4.4);
+  expect_within(sensors, "coil_l", 7.5e-3);
+  // The polarisation is not in a run without the magnet; and a rig run's own scenario has no
+  // model to fit.
+  const auto refused = run_command(
+      {bin("maglev-calibrate"), no_magnet.string(), "--model", shadow, "--fit", "polarisation"},
+      seconds(60));
+  EXPECT_EQ(refused.exit_code, 4) << refused.out << refused.err;
+  EXPECT_NE(refused.err.find("without the magnet"), std::string::npos) << refused.err;
+  const auto no_model =
+      run_command({bin("maglev-calibrate"), no_magnet.string(), "--fit", "offsets"}, seconds(60));
+  EXPECT_EQ(no_model.exit_code, 4);
+  EXPECT_NE(no_model.err.find("name one with --model"), std::string::npos) << no_model.err;
+
+  const auto hover = dir.path("hover.mcap");
+  if (!rig_run("maggy_rig_emulated_excitation", {}, 70, hover))
+    GTEST_SKIP() << "the machine was too busy for a real-time rig run";
+  const auto j = calibrate(hover, sensors_file.string(), "polarisation", dir.path("fitted.pbtxt"));
+  expect_within(j, "polarisation", 0.97);
+  EXPECT_LT(j["parameters"]["polarisation"]["standard_error"].get<double>(), 0.01);
+}
+
 }  // namespace
 }  // namespace maglev::testing

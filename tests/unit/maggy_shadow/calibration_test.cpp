@@ -10,6 +10,7 @@
 
 #include "maglev/core/rng.hpp"
 #include "maglev/hbridge/hbridge_amplifier.hpp"
+#include "maglev/maggy/field_sources.hpp"
 #include "maglev/maggy/maggy_plant.hpp"
 #include "maglev/maggy_shadow/maggy_calibration.hpp"
 
@@ -25,7 +26,45 @@ struct Truth {
   double offset1_z_t = 2e-4;
   double inductance_h = 6.5e-3;  // the model's
   double radius_factor = 1.0;
+  std::array<Vec3, 3> other_offsets_t{};  // added to offset1_z's
+  std::array<double, 3> gains{1.0, 1.0, 1.0};
 };
+
+// A sensor's reading of the true field b: gain, offset, noise.
+double read(const Truth& truth, std::size_t sensor, std::size_t axis, double b, Random& noise) {
+  return truth.gains[sensor] * b + truth.other_offsets_t[sensor][axis] +
+         (sensor == 0 && axis == 2 ? truth.offset1_z_t : 0.0) + kNoiseT * noise.normal();
+}
+
+// Duties that step every 2 ms, each coil its own pattern.
+PwmDuties stepping_duties(int k, int amplitude) {
+  PwmDuties duties;
+  for (std::size_t i = 0; i < 4; ++i)
+    duties.duty[i] =
+        static_cast<std::int16_t>(((k / 10 + static_cast<int>(i)) % 3 - 1) * amplitude);
+  return duties;
+}
+
+hbridge::HBridgeAmplifier amplifier_of(const Truth& truth) {
+  hbridge::HBridgeAmplifierConfig amplifier_config;
+  for (auto& c : amplifier_config.channels) {
+    c.resistance_ohm = truth.resistance_ohm;
+    c.inductance_h = truth.inductance_h;
+  }
+  return hbridge::HBridgeAmplifier(amplifier_config);
+}
+
+// The coils' currents over sample k from their duties.
+Signal currents_over(hbridge::HBridgeAmplifier& amplifier, const StepContext& ctx,
+                     const PwmDuties& duties) {
+  const Signal duty_signal = duties;
+  const std::array<const Signal*, 1> duty_in{&duty_signal};
+  std::array<Signal, 1> currents{};
+  std::array<std::uint8_t, 1> written{};
+  OutputFrame current_out(currents, written);
+  amplifier.output(ctx, InputFrame(duty_in), current_out);
+  return currents[0];
+}
 
 // 0.1 s of the rig under duties that step every 2 ms (each coil its own pattern), read by
 // noisy sensors with the offset.
@@ -35,12 +74,7 @@ MaggyMeasuredRun rig_run(const Truth& truth) {
   plant_config.initial_offset[0] = 0.5e-3;
   for (auto& solenoid : plant_config.params.solenoids) solenoid.radius_m *= truth.radius_factor;
   maggy::MaggyPlant plant(plant_config);
-  hbridge::HBridgeAmplifierConfig amplifier_config;
-  for (auto& c : amplifier_config.channels) {
-    c.resistance_ohm = truth.resistance_ohm;
-    c.inductance_h = truth.inductance_h;
-  }
-  hbridge::HBridgeAmplifier amplifier(amplifier_config);
+  hbridge::HBridgeAmplifier amplifier = amplifier_of(truth);
   Random noise(derive_seed(7, "calibration test", 0));
   MaggyMeasuredRun run;
   for (int k = 0; k < 500; ++k) {
@@ -54,20 +88,40 @@ MaggyMeasuredRun rig_run(const Truth& truth) {
     readings.sensor_count = 3;
     for (std::size_t s = 0; s < 3; ++s)
       for (std::size_t axis = 0; axis < 3; ++axis)
-        readings.field_t[s][axis] = magnet.field_t[s][axis] + kNoiseT * noise.normal() +
-                                    (s == 0 && axis == 2 ? truth.offset1_z_t : 0.0);
-    PwmDuties duties;
-    for (std::size_t i = 0; i < 4; ++i)
-      duties.duty[i] = static_cast<std::int16_t>(((k / 10 + static_cast<int>(i)) % 3 - 1) * 900);
+        readings.field_t[s][axis] = read(truth, s, axis, magnet.field_t[s][axis], noise);
+    const PwmDuties duties = stepping_duties(k, 900);
     run.fields.push_back(readings);
     run.duties.push_back(duties);
-    const Signal duty_signal = duties;
-    const std::array<const Signal*, 1> duty_in{&duty_signal};
-    std::array<Signal, 1> currents{};
-    OutputFrame current_out(currents, written);
-    amplifier.output(ctx, InputFrame(duty_in), current_out);
-    const std::array<const Signal*, 1> currents_in{&currents[0]};
+    const Signal currents = currents_over(amplifier, ctx, duties);
+    const std::array<const Signal*, 1> currents_in{&currents};
     plant.advance(ctx, InputFrame(currents_in));
+  }
+  return run;
+}
+
+// The same rig with its magnet taken off, 0.4 s under an open-loop excitation of ±400 counts
+// (the most a shipped one may add is 409): the sensors read the base and the coils alone.
+MaggyMeasuredRun rig_run_without_magnet(const Truth& truth) {
+  maggy::MaggyParameters params = maggy::maggy_v2_parameters();
+  for (auto& solenoid : params.solenoids) solenoid.radius_m *= truth.radius_factor;
+  const maggy::FieldSources sources(params, {});
+  hbridge::HBridgeAmplifier amplifier = amplifier_of(truth);
+  Random noise(derive_seed(8, "calibration test", 0));
+  MaggyMeasuredRun run;
+  maggy::SolenoidCurrents held{};
+  for (int k = 0; k < 2000; ++k) {
+    const StepContext ctx{static_cast<std::uint64_t>(k), k * kPeriodNs, kPeriodNs};
+    FieldReadings readings;
+    readings.sensor_count = 3;
+    for (std::size_t s = 0; s < 3; ++s) {
+      const Eigen::Vector3d b = sources.field_at(params.field_sensor_positions_m[s], held);
+      for (std::size_t axis = 0; axis < 3; ++axis)
+        readings.field_t[s][axis] = read(truth, s, axis, b(static_cast<Eigen::Index>(axis)), noise);
+    }
+    const PwmDuties duties = stepping_duties(k, 400);
+    run.fields.push_back(readings);
+    run.duties.push_back(duties);
+    held = currents_over(amplifier, ctx, duties).get<maglev::SolenoidCurrents>().current_a;
   }
   return run;
 }
@@ -135,8 +189,66 @@ TEST(MaggyCalibration, RecoversTheCoilsInductanceAndRadiusFactor) {
   EXPECT_EQ(fit.fitted.solenoid_radius_factor, a.value);
 }
 
+// The rig as scenarios/maggy_rig_perturbed_sensors.json: every sensor offset off by up to
+// 0.3 mT, the coils' R, L and radius factor off. With the magnet on the rig, J and the offsets
+// trade off (the poses are free); from a run without it the offsets and coils come out alone,
+// and a hover run with them in the model then gives J.
+Truth perturbed_rig() {
+  Truth truth;
+  truth.inductance_h = 7.5e-3;
+  truth.radius_factor = 1.05;
+  truth.other_offsets_t = {Vec3{0.1e-3, -0.2e-3, 0.0}, Vec3{0.3e-3, 0.0, -0.15e-3},
+                           Vec3{0.0, 0.25e-3, 0.1e-3}};
+  return truth;
+}
+
+double offset_of(const Truth& truth, std::size_t sensor, std::size_t axis) {
+  return truth.other_offsets_t[sensor][axis] + (sensor == 0 && axis == 2 ? truth.offset1_z_t : 0.0);
+}
+
+TEST(MaggyCalibration, ARunWithoutTheMagnetGivesTheOffsetsAndThenAHoverRunGivesThePolarisation) {
+  const Truth truth = perturbed_rig();
+  const MaggyFit sensors =
+      fit_maggy({}, rig_run_without_magnet(truth), {"offsets", "radius_factor", "coil_r", "coil_l"},
+                {.samples = 1000, .magnet_on_rig = false});
+  EXPECT_TRUE(sensors.converged);
+  for (std::size_t s = 0; s < 3; ++s) {
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      const auto& o = named(sensors, "offset" + std::to_string(s + 1) + "_" + "xyz"[axis]);
+      EXPECT_NEAR(o.value, offset_of(truth, s, axis), 4 * o.standard_error) << o.name;
+      EXPECT_LT(o.standard_error, 0.04e-3) << o.name;  // small against 0.1–0.3 mT
+    }
+  }
+  const auto& a = named(sensors, "radius_factor");
+  const auto& r = named(sensors, "coil_r");
+  const auto& l = named(sensors, "coil_l");
+  EXPECT_NEAR(a.value, truth.radius_factor, 4 * a.standard_error) << a.standard_error;
+  EXPECT_NEAR(r.value, truth.resistance_ohm, 4 * r.standard_error) << r.standard_error;
+  EXPECT_NEAR(l.value, truth.inductance_h, 4 * l.standard_error) << l.standard_error;
+  // Measured: each offset within 2.2 standard errors of 3.2 µT, the radius factor 1.0443 ±
+  // 0.0054, R 4.360 ± 0.065 Ω, L 7.41 ± 0.10 mH. Nothing but the sensors' noise is left: no
+  // pose takes a share of it.
+  EXPECT_LT(sensors.rms_after_t, 1.05 * kNoiseT);
+  EXPECT_GT(sensors.rms_after_t, 0.95 * kNoiseT);
+  EXPECT_THROW(fit_maggy({}, rig_run_without_magnet(truth), {"polarisation"},
+                         {.samples = 200, .magnet_on_rig = false}),
+               std::invalid_argument);
+
+  // J from the hover run, every other parameter as the run without the magnet fitted them.
+  const MaggyMeasuredRun hover = rig_run(truth);
+  const MaggyFit j_fit = fit_maggy(sensors.fitted, hover, {"polarisation"});
+  const auto& j = named(j_fit, "polarisation");
+  // Measured 0.9786 ± 0.0028, 3.1 standard errors; the exact model gives 2.4 on this run.
+  EXPECT_NEAR(j.value, truth.polarisation_t, 4 * j.standard_error) << j.standard_error;
+  EXPECT_LT(j.standard_error, 0.006);
+  // From the hover run alone, with every offset free, J is lost in them (1.68 ± 1.73 at 200
+  // samples, not converged).
+  const MaggyFit alone = fit_maggy({}, hover, {"polarisation", "offsets"}, {.samples = 100});
+  EXPECT_GT(named(alone, "polarisation").standard_error, 5 * j.standard_error);
+}
+
 TEST(MaggyCalibration, TooFewSamplesAreRefused) {
-  EXPECT_THROW(fit_maggy({}, rig_run(Truth{}), {"coil_r"}, 5), std::invalid_argument);
+  EXPECT_THROW(fit_maggy({}, rig_run(Truth{}), {"coil_r"}, {.samples = 5}), std::invalid_argument);
 }
 
 TEST(MaggyCalibration, UnknownNamesAreRefusedAndGroupsExpand) {

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "maglev/maggy/field_sources.hpp"
+#include "maglev/maggy/maggy_parameters.hpp"
 #include "maglev/rig/record_decoder.hpp"
 #include "maglev/rig_emulator/rig_emulator.hpp"
 
@@ -182,6 +184,37 @@ TEST(RigEmulator, APhysicsFileMakesARigThatDiffersFromTheModel) {
   EXPECT_NEAR(c.field_mt[1][2] - a.field_mt[1][2], 2.0, 0.1);
   EXPECT_NEAR(c.field_mt[2][2], 1.05 * a.field_mt[2][2], 0.1);
   EXPECT_EQ(c.field_mt[0][2], a.field_mt[0][2]);
+}
+
+// The magnet taken off the rig (a calibration run of the sensors): the readings are the base's
+// field and, under a command, the coils' on top; no command releases anything.
+TEST(RigEmulator, WithoutTheMagnetTheSensorsReadTheBaseAndTheCoilsAlone) {
+  EmulatorOptions options;
+  options.noise_std_t = 0.0;
+  options.magnet_on_rig = false;
+  RigEmulator emulator(options);
+  const maggy::MaggyParameters params = maggy::maggy_v2_parameters();
+  const maggy::FieldSources sources(params, {});
+  std::vector<std::uint8_t> burst;
+  for (int k = 0; k < 5; ++k) burst = emulator.step();
+  const rig::RigRecord at_rest = parse_burst(burst, 3).front();
+  for (std::size_t s = 0; s < 3; ++s) {
+    const Eigen::Vector3d base = sources.field_at(params.field_sensor_positions_m[s], {}) * 1e3;
+    for (std::size_t axis = 0; axis < 3; ++axis)  // quantised to 0.078 mT
+      EXPECT_NEAR(at_rest.field_mt[s][axis], base(static_cast<Eigen::Index>(axis)), 0.08)
+          << s << axis;
+  }
+  emulator.receive(rig::encode_command({400, -400, 400, -400}), 0);
+  for (int k = 0; k < 100; ++k) emulator.step();
+  EXPECT_FALSE(emulator.released());
+  EXPECT_FALSE(emulator.dropped());
+  double moved_mt = 0.0;
+  for (std::size_t s = 0; s < 3; ++s)
+    for (std::size_t axis = 0; axis < 3; ++axis)
+      moved_mt = std::max(moved_mt, std::abs(double{emulator.last_record().field_mt[s][axis]} -
+                                             double{at_rest.field_mt[s][axis]}));
+  EXPECT_GT(moved_mt, 0.3);  // the coils' field at ±400 counts
+  EXPECT_FALSE(emulator.report()["magnet_on_rig"].get<bool>());
 }
 
 TEST(RigEmulator, APhysicsFileWithAMistakeNamesTheFileAndTheField) {

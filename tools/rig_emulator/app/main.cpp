@@ -1,7 +1,7 @@
 // maglev-rig-emulator: the Maggy rig behind a pseudo-terminal, in real time.
 //
 //   maglev-rig-emulator [--link PATH] [--params V2|V4] [--model fast|accurate] [--sensors 1|3]
-//       [--noise-t T | --no-noise] [--seed N] [--initial-x-mm X] [--initial-y-mm Y]
+//       [--noise-t T | --no-noise] [--no-magnet] [--seed N] [--initial-x-mm X] [--initial-y-mm Y]
 //       [--initial-z-mm Z] [--timestamp-start-us N] [--watchdog-s S] [--release-at-s S]
 //       [--drop-rate P] [--garbage-rate P] [--garbage-bytes N] [--stall-ms N --stall-every-s S]
 //       [--stop-reading-at-s S] [--duration-s S] [--report FILE] [--truth-log FILE] [--rt-priority
@@ -105,6 +105,7 @@ struct Options {
   std::optional<double> noise_t, initial_x_mm, initial_y_mm, initial_z_mm, watchdog_s, release_at_s,
       drop_rate, garbage_rate, stall_ms, stall_every_s, duration_s, stop_reading_at_s;
   bool no_noise = false;
+  bool no_magnet = false;
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -136,6 +137,9 @@ void add_options(CLI::App& app, Options& o) {
   add_number(app, "--noise-t", o.noise_t, runtime::at_least(0.0, "T"),
              "the sensors' noise, standard deviation (default 1e-4)", "T");
   runtime::add_flag(app, "--no-noise", o.no_noise, "no sensor noise (wins over --noise-t)");
+  runtime::add_flag(app, "--no-magnet", o.no_magnet,
+                    "the magnet is off the rig: the sensors read the base and the coils alone "
+                    "(a calibration run: scenarios/maggy_rig_emulated_no_magnet.pbtxt)");
   add_integer(app, "--seed", o.seed, 0, std::numeric_limits<long long>::max(),
               "noise and impairments seed (default 1)");
   add_number(app, "--initial-x-mm", o.initial_x_mm, offset_mm,
@@ -189,6 +193,7 @@ Settings parse(const Options& o) {
   e.initial_offset[2] = o.initial_z_mm.value_or(0.0) * 1e-3;
   e.timestamp_start_us = static_cast<std::uint32_t>(o.timestamp_start_us.value_or(0));
   e.watchdog_ns = static_cast<std::int64_t>(o.watchdog_s.value_or(1.0) * 1e9);
+  e.magnet_on_rig = !o.no_magnet;
   if (o.release_at_s) e.release_at_ns = static_cast<std::int64_t>(*o.release_at_s * 1e9);
   if (o.physics) {
     try {

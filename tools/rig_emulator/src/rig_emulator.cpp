@@ -9,6 +9,7 @@
 #include "maglev/core/component.hpp"
 #include "maglev/field_sensors/field_sensor_array.hpp"
 #include "maglev/hbridge/hbridge_amplifier.hpp"
+#include "maglev/maggy/field_sources.hpp"
 #include "maglev/maggy/maggy_parameters.hpp"
 #include "maglev/maggy/maggy_plant.hpp"
 #include "maglev/maggy/signals.hpp"
@@ -91,6 +92,11 @@ RigEmulator::RigEmulator(const EmulatorOptions& options)
   if (options_.sensor_count < 1 || options_.sensor_count > rig::kMaxSensors)
     throw std::invalid_argument("emulator: sensor count must be 1..3");
   if (options_.noise_std_t < 0.0) throw std::invalid_argument("emulator: noise must be >= 0");
+  if (!options_.magnet_on_rig) {
+    const maggy::MaggyPlantConfig config = plant_config(options_);
+    sources_ = std::make_unique<maggy::FieldSources>(config.params, config.options);
+    sensor_positions_m_ = config.params.field_sensor_positions_m;
+  }
   equilibrium_z_m_ = plant_->equilibrium().z_m;
   truth_.state = {};
   for (int i = 0; i < 12; ++i) truth_.state[static_cast<std::size_t>(i)] = plant_->state().x(i);
@@ -120,7 +126,7 @@ void RigEmulator::on_packet(const rig::Duties& firmware, std::int64_t wall_ns) {
     return;
   }
   if (!first_zero_after_nonzero_wall_ns_) last_nonzero_packet_wall_ns_ = wall_ns;
-  if (!released_ && !options_.release_at_ns) {
+  if (!released_ && !options_.release_at_ns && options_.magnet_on_rig) {
     released_ = true;
     released_at_ns_ = time_ns();
   }
@@ -136,14 +142,26 @@ std::vector<std::uint8_t> RigEmulator::step() {
     if (!all_zero(firmware_duties_)) ++watchdog_trips_;
     firmware_duties_ = {};
   }
-  if (!released_ && options_.release_at_ns && now_ns >= *options_.release_at_ns) {
+  if (!released_ && options_.release_at_ns && now_ns >= *options_.release_at_ns &&
+      options_.magnet_on_rig) {
     released_ = true;
     released_at_ns_ = now_ns;
   }
   const StepContext ctx{sample_, now_ns, kSampleNs};
 
   // Record k: the plant's truth (field with the currents held over k − 1), the sensors.
-  const Signal truth = output_of(*plant_, {}, ctx);
+  Signal truth = output_of(*plant_, {}, ctx);
+  if (sources_) {
+    // No magnet: the base's and the coils' field, the currents held over k − 1 (as the plant's).
+    MagnetTruth without = truth.get<MagnetTruth>();
+    for (std::size_t s = 0; s < sensor_positions_m_.size() && s < kFieldSensors; ++s) {
+      const Eigen::Vector3d b = sources_->field_at(sensor_positions_m_[s], held_currents_a_);
+      for (std::size_t axis = 0; axis < 3; ++axis)
+        without.field_t[s][axis] = b(static_cast<Eigen::Index>(axis));
+    }
+    without.solenoid_current_a = held_currents_a_;
+    truth = without;
+  }
   const Signal* truth_in[] = {&truth};
   const Signal field = output_of(*sensors_, truth_in, ctx);
   const auto& readings = field.get<FieldReadings>();
@@ -166,6 +184,7 @@ std::vector<std::uint8_t> RigEmulator::step() {
   const Signal duty_signal = command;
   const Signal* duty_in[] = {&duty_signal};
   const Signal currents = output_of(*amplifier_, duty_in, ctx);
+  held_currents_a_ = currents.get<maglev::SolenoidCurrents>().current_a;
   if (released_ && !dropped_at_ns_) {
     const Signal* currents_in[] = {&currents};
     try {
@@ -221,6 +240,7 @@ nlohmann::json RigEmulator::report() const {
   out["sensor_count"] = options_.sensor_count;
   out["equilibrium_z_m"] = equilibrium_z_m_;
   out["physics"] = to_json(options_.physics);
+  out["magnet_on_rig"] = options_.magnet_on_rig;
   out["samples"] = sample_;
   out["records"] = records_;
   out["emulated_time_s"] = seconds(time_ns());

@@ -132,9 +132,15 @@ std::vector<std::string> expand_maggy_fit_names(const std::vector<std::string>& 
 }
 
 MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
-                   const std::vector<std::string>& parameters, std::size_t samples) {
+                   const std::vector<std::string>& parameters, const MaggyFitOptions& fit_options) {
   const std::vector<std::string> names = expand_maggy_fit_names(parameters);
   if (names.empty()) throw std::invalid_argument("no parameter to fit");
+  const std::size_t samples = fit_options.samples;
+  const bool magnet = fit_options.magnet_on_rig;
+  if (!magnet && std::find(names.begin(), names.end(), "polarisation") != names.end())
+    throw std::invalid_argument(
+        "the run was recorded without the magnet: its polarisation is not in the readings "
+        "(fit it from a hover run, with this run's offsets in the model)");
   if (samples < 10)
     throw std::invalid_argument("a fit needs 10 samples at least, was asked for " +
                                 std::to_string(samples));
@@ -173,7 +179,8 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
     if (!(scale.back() > 0.0))
       throw std::invalid_argument("the model's " + name + " is 0: nothing to scale its fit by");
   }
-  for (const std::size_t k : used) {
+  // Without the magnet there is no pose to fit: the parameters are the only unknowns.
+  for (const std::size_t k : magnet ? used : std::vector<std::size_t>{}) {
     Eigen::VectorXd readings(9);
     for (std::size_t s = 0; s < kFieldSensors; ++s)
       for (std::size_t axis = 0; axis < 3; ++axis)
@@ -217,14 +224,14 @@ MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
     std::vector<std::array<double, 9>> rows(used.size());
     for (std::size_t m = 0; m < used.size(); ++m) {
       MagnetStateVector state = rest;
-      for (int i = 0; i < kPoseDof; ++i)
-        state.x(i) =
-            x[p_count + static_cast<std::size_t>(kPoseDof) * m + static_cast<std::size_t>(i)];
+      if (magnet)
+        for (int i = 0; i < kPoseDof; ++i)
+          state.x(i) =
+              x[p_count + static_cast<std::size_t>(kPoseDof) * m + static_cast<std::size_t>(i)];
       const std::size_t k = used[m];
       for (std::size_t s = 0; s < kFieldSensors; ++s) {
-        const Eigen::Vector3d b =
-            source_field.field(s, currents[k]) +
-            (v.polarisation_t / j0) * maggy_model.magnet_field_at(state, sensors[s]);
+        Eigen::Vector3d b = source_field.field(s, currents[k]);
+        if (magnet) b += (v.polarisation_t / j0) * maggy_model.magnet_field_at(state, sensors[s]);
         for (std::size_t axis = 0; axis < 3; ++axis)
           rows[m][3 * s + axis] = run.fields[k].field_t[s][axis] -
                                   (v.sensors[s].gain * b(static_cast<Eigen::Index>(axis)) +

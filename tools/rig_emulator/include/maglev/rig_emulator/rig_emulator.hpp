@@ -18,6 +18,7 @@
 // is released by the first valid non-zero command; it DROPS when it touches the base or
 // leaves the rig (it then lies where it fell, and the stream goes on).
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -34,7 +35,8 @@
 
 namespace maglev::maggy {
 class MaggyPlant;
-}
+class FieldSources;
+}  // namespace maglev::maggy
 namespace maglev::field_sensors {
 class FieldSensorArray;
 }
@@ -77,6 +79,9 @@ struct EmulatorOptions {
   std::int64_t watchdog_ns = 1'000'000'000;   // the firmware's: zeros after 1 s without a command
   std::optional<std::int64_t> release_at_ns;  // release at this time instead of on a command
   EmulatorPhysics physics;
+  // False: the magnet is off the rig (a calibration run of the sensors: README "Model against
+  // rig"). The sensors read the base's and the coils' field alone; nothing is released.
+  bool magnet_on_rig = true;
 };
 
 struct EmulatorTruth {
@@ -123,6 +128,11 @@ class RigEmulator {
   std::unique_ptr<maggy::MaggyPlant> plant_;
   std::unique_ptr<field_sensors::FieldSensorArray> sensors_;
   std::unique_ptr<hbridge::HBridgeAmplifier> amplifier_;
+  // Without the magnet only: the sources, where the sensors are, the coils' currents held
+  // over the last sample.
+  std::unique_ptr<maggy::FieldSources> sources_;
+  std::vector<Eigen::Vector3d> sensor_positions_m_;
+  std::array<double, kSolenoids> held_currents_a_{};
   double equilibrium_z_m_ = 0.0;
   rig::CommandParser parser_;
   rig::Duties firmware_duties_{};  // what the H-bridges apply

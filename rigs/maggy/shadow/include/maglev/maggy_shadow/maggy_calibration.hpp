@@ -9,7 +9,8 @@
 // each sample re-run from the recorded duties through the H-bridge model (so the coils' R, and
 // after each duty step their L, show in them). Levenberg–Marquardt (core/least_squares.hpp) moves
 // the named parameters and the M poses together; the parameters' standard errors account for the
-// poses.
+// poses. A run recorded with the magnet off the rig has no poses and no magnet term
+// (MaggyFitOptions::magnet_on_rig).
 
 #include <array>
 #include <cstddef>
@@ -53,10 +54,22 @@ struct MaggyFit {
   std::vector<std::pair<double, std::array<double, 9>>> residuals_after;
 };
 
-// `samples`: how many samples the fit uses, spread evenly over those with three fresh
-// readings (200: about 4 s; the cost grows with its square). Throws std::invalid_argument for
-// unknown names or a run with too few samples.
+struct MaggyFitOptions {
+  // How many samples the fit uses, spread evenly over those with three fresh readings (200:
+  // about 2 s with the magnet on the rig; the cost grows with its square, the poses' count).
+  std::size_t samples = 200;
+  // False: the run was recorded with the magnet taken off the rig (an open-loop excitation,
+  // scenarios/maggy_rig_no_magnet.pbtxt). The readings are then the base's and the coils'
+  // field alone, reading_s = gain_s · B_sources(p_s; i) + offset_s, with no pose to fit: the
+  // sensors' offsets and gains, the radius factor and the coils' R and L come out apart from
+  // the magnet's polarisation, which a hover run alone cannot separate from the offsets (with
+  // the poses free, an offset and J trade off). Fitting the polarisation is then refused.
+  bool magnet_on_rig = true;
+};
+
+// Throws std::invalid_argument for unknown names, a run with too few samples, or the
+// polarisation asked of a run without the magnet.
 MaggyFit fit_maggy(const MaggyShadowConfig& model, const MaggyMeasuredRun& run,
-                   const std::vector<std::string>& parameters, std::size_t samples = 200);
+                   const std::vector<std::string>& parameters, const MaggyFitOptions& options = {});
 
 }  // namespace maglev::maggy_shadow
