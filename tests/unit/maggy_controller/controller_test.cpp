@@ -46,6 +46,29 @@ MaggyControllerConfig config_for(const ControllerDesign& d) {
   return c;
 }
 
+// Steps a controller by hand at its design's period: step k's context, and its output.
+class ControllerSteps {
+ public:
+  explicit ControllerSteps(const ControllerDesign& d) {
+    ctx_.period_ns = static_cast<std::int64_t>(std::llround(d.sample_period_s * 1e9));
+  }
+  const StepContext& at(std::uint64_t k) {
+    ctx_.step = k;
+    ctx_.time_ns = static_cast<std::int64_t>(k) * ctx_.period_ns;
+    return ctx_;
+  }
+  PwmDuties output(MaggyController& controller, std::uint64_t k, const InputFrame& in) {
+    controller.output(at(k), in, out_);
+    return outputs_[0].get<PwmDuties>();
+  }
+
+ private:
+  StepContext ctx_;
+  std::array<Signal, 1> outputs_{};
+  std::array<std::uint8_t, 1> written_{};
+  OutputFrame out_{outputs_, written_};
+};
+
 TEST(MaggyController, PortsFollowTheMode) {
   MaggyController field_mode(config_for(v2()));
   ASSERT_EQ(field_mode.inputs().size(), 1u);
@@ -124,23 +147,14 @@ TEST(MaggyController, AnExcitationIsAddedToTheDutyTheEstimatorSees) {
   const Signal readings = readings_at(v2(), Eigen::VectorXd::Zero(14));
   const std::array<const Signal*, 1> inputs{&readings};
   const InputFrame in(inputs);
-  StepContext ctx;
-  ctx.period_ns = static_cast<std::int64_t>(std::llround(v2().sample_period_s * 1e9));
-  std::array<Signal, 1> outputs{};
-  std::array<std::uint8_t, 1> written{};
-  OutputFrame out(outputs, written);
-  plain.output(ctx, in, out);
-  EXPECT_EQ(outputs[0].get<PwmDuties>().duty, (std::array<std::int16_t, 4>{0, 0, 0, 0}));
-  excited.output(ctx, in, out);
+  ControllerSteps steps(v2());
+  EXPECT_EQ(steps.output(plain, 0, in).duty, (std::array<std::int16_t, 4>{0, 0, 0, 0}));
   // At the equilibrium the feedback commands nothing: the duty is the excitation itself.
   const auto added = config.excitation.at(0);
-  for (std::size_t s = 0; s < 4; ++s)
-    EXPECT_EQ(outputs[0].get<PwmDuties>().duty[s], static_cast<std::int16_t>(added[s]));
+  const PwmDuties first = steps.output(excited, 0, in);
+  for (std::size_t s = 0; s < 4; ++s) EXPECT_EQ(first.duty[s], static_cast<std::int16_t>(added[s]));
   // The next command answers the estimate the excited duty moved (the estimator saw it).
-  ctx.step = 1;
-  ctx.time_ns = ctx.period_ns;
-  excited.output(ctx, in, out);
-  const auto next = outputs[0].get<PwmDuties>().duty;
+  const auto next = steps.output(excited, 1, in).duty;
   const auto added_next = config.excitation.at(1);
   bool feedback = false;
   for (std::size_t s = 0; s < 4; ++s) feedback = feedback || next[s] != added_next[s];
@@ -161,18 +175,12 @@ TEST(MaggyController, OpenLoopPublishesTheExcitationAlone) {
   // Readings far from the hover point: a closed loop would answer them.
   const Signal readings = readings_at(v2(), lateral(3e-3));
   const std::array<const Signal*, 1> inputs{&readings};
-  StepContext ctx;
-  ctx.period_ns = static_cast<std::int64_t>(std::llround(v2().sample_period_s * 1e9));
-  std::array<Signal, 1> outputs{};
-  std::array<std::uint8_t, 1> written{};
-  OutputFrame out(outputs, written);
+  ControllerSteps steps(v2());
   for (std::uint64_t k = 0; k < 45; ++k) {
-    ctx.step = k;
-    ctx.time_ns = static_cast<std::int64_t>(k) * ctx.period_ns;
-    open.output(ctx, InputFrame(inputs), out);
+    const PwmDuties duties = steps.output(open, k, InputFrame(inputs));
     const auto added = config.excitation.at(k);
     for (std::size_t s = 0; s < 4; ++s) {
-      EXPECT_EQ(outputs[0].get<PwmDuties>().duty[s], static_cast<std::int16_t>(added[s])) << k;
+      EXPECT_EQ(duties.duty[s], static_cast<std::int16_t>(added[s])) << k;
       EXPECT_EQ(std::abs(added[s]), k >= 2 && k < 40 ? 400.0 : 0.0) << k;
     }
   }
@@ -271,21 +279,15 @@ TEST(MaggyController, WithAComputeDelayItPublishesAheadTheLawsCommands) {
   MaggyController direct(config_for(v2()));
   EXPECT_EQ(direct.inputs()[0].feedthrough, Feedthrough::kDirect);
   MaggyControlLaw law(config);
-  StepContext ctx;
-  ctx.period_ns = static_cast<std::int64_t>(std::llround(d.sample_period_s * 1e9));
-  std::array<Signal, 1> outputs{};
-  std::array<std::uint8_t, 1> written{};
-  OutputFrame out(outputs, written);
+  ControllerSteps steps(d);
   for (std::uint64_t k = 0; k < 20; ++k) {
-    ctx.step = k;
-    ctx.time_ns = static_cast<std::int64_t>(k) * ctx.period_ns;
     const FieldReadings r =
         readings_at(d, lateral(0.4e-3 * std::cos(0.3 * static_cast<double>(k))));
     const Signal readings = r;
     const std::array<const Signal*, 1> inputs{&readings};
-    ahead.output(ctx, InputFrame({}), out);  // no readings of step k yet
-    EXPECT_EQ(outputs[0].get<PwmDuties>().duty, law.update(r).duty) << k;
-    ahead.advance(ctx, InputFrame(inputs));
+    // No readings of step k yet.
+    EXPECT_EQ(steps.output(ahead, k, InputFrame({})).duty, law.update(r).duty) << k;
+    ahead.advance(steps.at(k), InputFrame(inputs));
   }
   // A scenario that declares another delay than its design's is refused.
   config.declared_delay_samples = 1;
