@@ -2,7 +2,7 @@
 // in one run on one machine (absolute times drift with load; the ratio is what to compare).
 //
 //   maglev-bench-lockstep [--pings N] [--duration S] [--windows 16,1] [--json FILE] [--smoke]
-//                         [--no-recorder] [--group [NAME=]A,B,...]
+//                         [--no-recorder] [--group [NAME=]A,B,...] [--data-sharing]
 //
 // 1. DDS ping-pong between two processes, same QoS profile and a sample type of the loop's
 //    size: one-way hop latency = half the round trip (median and p99).
@@ -128,11 +128,12 @@ class Pinger final : public DataReaderListener {
 };
 
 // The ping-pong pair: the run's default (local) transport, the bench's own run id.
-runtime::DdsSettings bench_dds(std::uint32_t domain) {
+runtime::DdsSettings bench_dds(std::uint32_t domain, bool data_sharing) {
   runtime::DdsSettings settings;
   settings.domain_id = domain;
   settings.run_id = kBenchRunId;
   settings.qos_file = runtime::default_qos_file();
+  settings.data_sharing = data_sharing;
   return settings;
 }
 
@@ -146,8 +147,8 @@ bool wait_matched(MatchedFn matched, double timeout_s) {
   return true;
 }
 
-int run_echo(std::uint32_t domain, double seconds) {
-  runtime::DdsContext dds("bench-echo", bench_dds(domain));
+int run_echo(std::uint32_t domain, double seconds, bool data_sharing) {
+  runtime::DdsContext dds("bench-echo", bench_dds(domain, data_sharing));
   DataWriter* writer =
       dds.create_writer(dds.topic(kPongTopic, sample_type()), runtime::kDataWriterProfile);
   Echo echo(writer);
@@ -164,11 +165,13 @@ struct PingResult {
   std::size_t count = 0;
 };
 
-PingResult run_ping(std::uint32_t domain, std::size_t pings) {
+PingResult run_ping(std::uint32_t domain, std::size_t pings, bool data_sharing) {
   const auto self = runtime::executable_dir() / "maglev-bench-lockstep";
-  launcher::ChildProcess echo("echo", {self.string(), "--role", "echo", "--domain",
-                                       std::to_string(domain), "--echo-seconds", "120"});
-  runtime::DdsContext dds("bench-ping", bench_dds(domain));
+  std::vector<std::string> echo_argv = {
+      self.string(), "--role", "echo", "--domain", std::to_string(domain), "--echo-seconds", "120"};
+  if (data_sharing) echo_argv.emplace_back("--data-sharing");
+  launcher::ChildProcess echo("echo", echo_argv);
+  runtime::DdsContext dds("bench-ping", bench_dds(domain, data_sharing));
   DataWriter* writer =
       dds.create_writer(dds.topic(kPingTopic, sample_type()), runtime::kDataWriterProfile);
   const std::size_t warmup = std::max<std::size_t>(10, pings / 20);
@@ -212,6 +215,7 @@ int main(int argc, char** argv) {
     std::optional<double> echo_seconds, duration_option;
     bool smoke = false;
     bool no_recorder = false;
+    bool data_sharing = false;
     std::vector<std::string> groups;
     CLI::App app(
         "DDS ping-pong, then the lockstep loop's steps/s per window against the hops it needs,\n"
@@ -242,6 +246,9 @@ int main(int argc, char** argv) {
         ->type_name("FILE");
     runtime::add_flag(app, "--smoke", smoke, "a short run (the test suite's)");
     runtime::add_flag(app, "--no-recorder", no_recorder, "skip the recorder's cost");
+    runtime::add_flag(app, "--data-sharing", data_sharing,
+                      "data-sharing delivery, for the ping-pong and every run (maglev-run "
+                      "--data-sharing)");
     app.add_option("--group", groups,
                    "also run the loop at window 64 with these participants in one process, "
                    "against the same loop apart (repeatable)")
@@ -251,7 +258,9 @@ int main(int argc, char** argv) {
     if (const auto done = runtime::parse_command_line(app, argc, argv)) return *done;
     const auto domain = static_cast<std::uint32_t>(domain_option.value_or(77));
     runtime::setup_logging("warn");
-    if (role) return run_echo(domain, echo_seconds.value_or(60.0));
+    if (role) return run_echo(domain, echo_seconds.value_or(60.0), data_sharing);
+    const std::vector<std::string> shared =
+        data_sharing ? std::vector<std::string>{"--data-sharing"} : std::vector<std::string>{};
 
     const auto pings = static_cast<std::size_t>(pings_option.value_or(smoke ? 200 : 10000));
     const double duration = duration_option.value_or(smoke ? 0.2 : 20.0);
@@ -267,7 +276,7 @@ int main(int argc, char** argv) {
 
     std::printf("maglev-bench-lockstep on %s (%u cores)\n", scenario_path.filename().c_str(),
                 std::thread::hardware_concurrency());
-    const PingResult ping = run_ping(domain, pings);
+    const PingResult ping = run_ping(domain, pings, data_sharing);
     const double hop_us = ping.median_rtt_us / 2.0;
     std::printf(
         "DDS ping-pong, %zu round trips: median %.1f us, p99 %.1f us, mean %.1f us "
@@ -285,7 +294,7 @@ int main(int argc, char** argv) {
     const std::string timed = replace_field(base_text, "duration_s", fmt::format("{}", duration));
     for (const int window : windows) {
       const std::string text = replace_field(timed, "window_steps", std::to_string(window));
-      const auto result = run_scenario(text, fmt::format("w{}", window), false, domain + 1);
+      const auto result = run_scenario(text, fmt::format("w{}", window), false, domain + 1, shared);
       const double steps_per_s = result["steps_per_s"].get<double>();
       const double step_us = 1e6 / steps_per_s;
       const double ratio = step_us / (kCausalHops * hop_us);
@@ -306,12 +315,12 @@ int main(int argc, char** argv) {
       const auto recording =
           std::filesystem::temp_directory_path() / fmt::format("maglev-bench-{}.mcap", getpid());
       const std::string text = replace_field(timed, "window_steps", "64");
-      const auto without = run_scenario(text, "norec", false, domain + 3);
+      const auto without = run_scenario(text, "norec", false, domain + 3, shared);
       const double a = without["steps_per_s"].get<double>();
       for (const std::string transport : {"BATCHED", "PER_TOPIC"}) {
         const std::string recorded =
             text + "record { path: \"" + recording.string() + "\" transport: " + transport + " }\n";
-        const auto with = run_scenario(recorded, "rec", false, domain + 4);
+        const auto with = run_scenario(recorded, "rec", false, domain + 4, shared);
         const double b = with["steps_per_s"].get<double>();
         const auto bytes = std::filesystem::file_size(recording);
         const double messages = with["metrics"]["recording"]["messages"].get<double>();
@@ -330,14 +339,14 @@ int main(int argc, char** argv) {
     }
     // Composed processes: the same loop with the groups, back to back with it apart.
     if (!groups.empty()) {
-      std::vector<std::string> extra;
+      std::vector<std::string> extra = shared;
       std::string label;
       for (const auto& group : groups) {
         extra.insert(extra.end(), {"--group", group});
         label += (label.empty() ? "" : " ") + group;
       }
       const std::string text = replace_field(timed, "window_steps", "64");
-      const auto apart = run_scenario(text, "apart", false, domain + 1);
+      const auto apart = run_scenario(text, "apart", false, domain + 1, shared);
       const auto grouped = run_scenario(text, "grouped", false, domain + 1, extra);
       const double a = apart["steps_per_s"].get<double>();
       const double b = grouped["steps_per_s"].get<double>();

@@ -4,7 +4,7 @@
 //
 //   maglev-bench-rig [--cycles N] [--record] [--security] [--shadow] [--json FILE] [--domain N]
 //                    [--smoke]
-//                    [--cpus NAME=LIST]... [--rt-priority NAME=P]...
+//                    [--cpus NAME=LIST]... [--rt-priority NAME=P]... [--data-sharing]
 //   (--security: a lab made for the run, every process authenticated, commands encrypted)
 //
 // One real-time run of scenarios/maggy_rig_emulated.pbtxt (bridge + the 1 kHz LQR/Kalman
@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     bool record = false;
     bool security = false;
     bool shadow = false;
+    bool data_sharing = false;
     std::vector<std::string> cpus, rt_priorities;
     CLI::App app(
         "Latency from a rig record arriving on the serial line to the command packet that "
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
     app.add_option("--rt-priority", rt_priorities, "maglev-run --rt-priority: SCHED_FIFO a process")
         ->type_name("NAME=P")
         ->allow_extra_args(false);
+    runtime::add_flag(app, "--data-sharing", data_sharing,
+                      "maglev-run --data-sharing: data-sharing delivery for the loop's topics");
     app.footer("Exit codes: 0 done, 1 failed, 4 bad usage.");
     if (const auto done = runtime::parse_command_line(app, argc, argv)) return *done;
     runtime::setup_logging("warn");
@@ -116,6 +119,7 @@ int main(int argc, char** argv) {
     if (record) extra = {"--record", (dir / "rig.mcap").string()};
     for (const auto& value : cpus) extra.insert(extra.end(), {"--cpus", value});
     for (const auto& value : rt_priorities) extra.insert(extra.end(), {"--rt-priority", value});
+    if (data_sharing) extra.emplace_back("--data-sharing");
     if (security) {
       // A lab of its own for this scenario, made as a lab would (maglev-security init).
       const auto scenario_file = (dir / "rig.pbtxt").string();

@@ -168,6 +168,34 @@ TEST(Lockstep, AComputeDelayRunsAheadWithTheSameSamples) {
   EXPECT_EQ(read_json(dir.path("d.json"))["digest"], fused_digest(file, dir));
 }
 
+// Data-sharing delivery (opt-in, docs/architecture.md "Data-sharing"): the same samples, every
+// process ends (Fast DDS 2.9.1 could hang a data-sharing reader's deletion), and no pool file is
+// left behind; with UDP only it is refused before anything starts.
+TEST(Lockstep, DataSharingDeliveryGivesTheSameSamplesAndEveryProcessEnds) {
+  TempDir dir;
+  const auto file = short_damped(dir, "0.5");
+  const auto pools = [] {
+    std::size_t n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator("/dev/shm"))
+      n += entry.path().filename().string().rfind("fast_datasharing_", 0) == 0 ? 1 : 0;
+    return n;
+  };
+  const std::size_t before = pools();
+  for (int round = 0; round < 3; ++round) {
+    const auto r =
+        run_command(run_argv(file, test_domain(75),
+                             {"--data-sharing", "--summary-json", dir.path("d.json").string()}),
+                    seconds(60));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_json(dir.path("d.json"))["digest"], fused_digest(file, dir)) << round;
+  }
+  EXPECT_EQ(pools(), before);
+  const auto refused =
+      run_command(run_argv(file, test_domain(75), {"--data-sharing", "--udp-only"}), seconds(30));
+  EXPECT_EQ(refused.exit_code, 4);
+  EXPECT_NE(refused.err.find("data-sharing with UDP only"), std::string::npos) << refused.err;
+}
+
 TEST(Lockstep, BadScenarioFailsBeforeAnyProcessStarts) {
   TempDir dir;
   const auto bad = dir.write("bad.pbtxt", scenario_variant(scenario("bogie_damped.pbtxt"),

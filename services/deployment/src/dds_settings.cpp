@@ -136,6 +136,9 @@ std::vector<std::string> resolve_interfaces(const std::vector<std::string>& inte
 
 void check_dds_settings(const DdsSettings& settings) {
   if (!settings.session.empty()) check_session(settings.session);
+  if (settings.data_sharing && !settings.shared_memory)
+    throw std::invalid_argument(
+        "data-sharing with UDP only: data-sharing bypasses the transports; choose one");
   if (settings.transport == TransportProfile::kLocal) {
     if (!settings.interfaces.empty())
       throw std::invalid_argument(

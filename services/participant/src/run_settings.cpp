@@ -49,6 +49,7 @@ void apply_deployment(const scenario::LoadedScenario& loaded, RunSettings& setti
   dds.transport = profile_of(block.transport());
   dds.interfaces.assign(block.interface().begin(), block.interface().end());
   dds.shared_memory = block.shared_memory();
+  dds.data_sharing = block.data_sharing();
   for (const auto& server : block.discovery_server()) {
     deployment::DiscoveryServerSettings parsed;
     parsed.endpoint = deployment::parse_udp_endpoint(server.address(), 0);
@@ -146,6 +147,8 @@ void add_dds_options(CLI::App& app, RunOptions& options) {
           [](const std::string& text) { deployment::parse_udp_endpoint(text, 0); }));
   runtime::add_flag(app, "--udp-only", options.udp_only,
                     "UDP even between processes of one host (no shared memory)");
+  runtime::add_flag(app, "--data-sharing", options.data_sharing,
+                    "data-sharing delivery for the lockstep data between processes of one host");
   app.add_option("--security", options.security,
                  "DDS-Security: the lab's directory from maglev-security init")
       ->type_name("DIR");
@@ -186,6 +189,7 @@ deployment::DdsSettings dds_settings(const RunOptions& options, deployment::DdsS
   if (options.transport) dds.transport = deployment::parse_profile(*options.transport);
   if (!options.interfaces.empty()) dds.interfaces = options.interfaces;
   if (options.udp_only) dds.shared_memory = false;
+  if (options.data_sharing) dds.data_sharing = true;
   if (!options.discovery_servers.empty()) {
     dds.discovery_servers.clear();
     for (std::size_t i = 0; i < options.discovery_servers.size(); ++i)
@@ -251,6 +255,7 @@ std::vector<std::string> dds_arguments(const deployment::DdsSettings& dds) {
                            std::string(deployment::profile_name(dds.transport))});
   for (const auto& name : dds.interfaces) args.insert(args.end(), {"--interface", name});
   if (!dds.shared_memory) args.emplace_back("--udp-only");
+  if (dds.data_sharing) args.emplace_back("--data-sharing");
   for (const auto& server : dds.discovery_servers)
     args.insert(args.end(),
                 {"--discovery-server", std::to_string(server.id) + "@" + server.endpoint.address +

@@ -23,11 +23,13 @@
 
     <!-- Lockstep data: reliable and volatile. Depth bounds how far a writer may run ahead of
          its slowest reader; the clock's window (<= 128 steps) keeps every run well inside it.
-         Data-sharing is OFF on purpose: in Fast DDS 2.9.1 a data-sharing reader can spin
-         forever in DataSharingListener::process_new_data and hang its own teardown
-         (eProsima/Fast-DDS PR #6490, fixed upstream in 2026, not in Debian's 2.9.1); we met
-         it as processes that never exit. Samples go over the shared-memory transport instead
-         (≈ 15 µs more per round trip, docs/benchmarks.md). -->
+         Data-sharing is OFF here: in Fast DDS 2.9.1 a data-sharing reader can spin forever
+         in DataSharingListener::process_new_data and hang its own teardown
+         (eProsima/Fast-DDS #6490, fixed upstream in 2026, not in Debian's 2.9.1); we met it
+         as processes that never exit. `deployment { data_sharing: true }` (or maglev-run's
+         data-sharing flag) turns it on for these two profiles, with the teardown order that
+         avoids the hang (runtime::DdsContext, docs/architecture.md "Data-sharing"); on two
+         cores it is slower, so it is off by default. -->
     <data_writer profile_name="maglev_data_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>512</depth></historyQos>

@@ -7,6 +7,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <chrono>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -17,6 +18,7 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "maglev/security/check.hpp"
 #include "maglev/security/fastdds_properties.hpp"
@@ -183,7 +185,7 @@ std::vector<std::string> DdsContext::matched_writer_participants(const DataReade
 
 DdsContext::DdsContext(const std::string& participant_name, const DdsSettings& settings,
                        DiscoveryRole role, const std::string& security_identity)
-    : matches_(std::make_unique<Matches>()) {
+    : matches_(std::make_unique<Matches>()), data_sharing_(settings.data_sharing) {
   const auto& qos_file = settings.qos_file;
   load_profiles_once(qos_file);
   auto* factory = DomainParticipantFactory::get_instance();
@@ -218,6 +220,7 @@ DdsContext::DdsContext(const std::string& participant_name, const DdsSettings& s
 
 DdsContext::~DdsContext() {
   if (participant_ == nullptr) return;
+  if (!shared_readers_.empty()) quiesce_shared_readers();
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
@@ -238,6 +241,7 @@ DataWriter* DdsContext::create_writer(Topic* topic, const std::string& profile,
   DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile '" + profile + "' not found");
+  if (data_sharing_ && profile == kDataWriterProfile) qos.data_sharing().automatic();
   DataWriter* writer = publisher_->create_datawriter(topic, qos, listener, mask);
   if (writer == nullptr)
     throw std::runtime_error("cannot create a DataWriter on " + topic->get_name());
@@ -249,10 +253,36 @@ DataReader* DdsContext::create_reader(Topic* topic, const std::string& profile,
   DataReaderQos qos;
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error("QoS profile '" + profile + "' not found");
+  const bool shared = data_sharing_ && profile == kDataReaderProfile;
+  if (shared) qos.data_sharing().automatic();
   DataReader* reader = subscriber_->create_datareader(topic, qos, listener, mask);
   if (reader == nullptr)
     throw std::runtime_error("cannot create a DataReader on " + topic->get_name());
+  if (shared) shared_readers_.push_back(reader);
   return reader;
+}
+
+// Fast DDS 2.9.1's data-sharing listener spins forever when its reader rejects a sample, and
+// a reader being deleted rejects every one (StatefulReader::processDataMsg returns false once
+// it is not alive; DataSharingListener::process_new_data retries the same payload without
+// checking that it was told to stop, so the deletion's join never returns: eProsima/Fast-DDS
+// #6490). A sample can only arrive from a matched writer: so first our writers go (the other
+// processes' readers then unmatch them), then we wait until no writer is matched with any of
+// our data-sharing readers, and only then delete them. A peer that is gone without unmatching
+// (killed: its lease has not expired) writes nothing; the wait ends after kQuiesce anyway.
+void DdsContext::quiesce_shared_readers() {
+  constexpr auto kQuiesce = std::chrono::seconds(2);
+  publisher_->delete_contained_entities();
+  const auto deadline = std::chrono::steady_clock::now() + kQuiesce;
+  const auto any_matched = [this] {
+    return std::any_of(shared_readers_.begin(), shared_readers_.end(), [](DataReader* reader) {
+      SubscriptionMatchedStatus status;
+      reader->get_subscription_matched_status(status);
+      return status.current_count > 0;
+    });
+  };
+  while (any_matched() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
 }  // namespace maglev::runtime

@@ -38,6 +38,17 @@ bool old_enough(const std::filesystem::path& file) {
   return !error && std::filesystem::file_time_type::clock::now() - written > kMinimumAge;
 }
 
+// Whether a running process has this pid's low 16 bits (all a GUID prefix keeps of it).
+bool process_alive_with_low_pid(unsigned pid16) {
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if ((std::stoul(name) & 0xFFFFUL) == pid16) return true;
+  }
+  return false;
+}
+
 bool port_of_domain(const std::string& lock_name, std::uint32_t domain) {
   // fastrtps_port<N>_el: N is one of the domain's RTPS ports.
   const std::string digits = lock_name.substr(13, lock_name.size() - 16);
@@ -54,10 +65,21 @@ ShmJanitor::ShmJanitor(std::filesystem::path dir, std::optional<std::uint32_t> d
 std::size_t ShmJanitor::sweep() const {
   static const std::regex segment_lock("fastrtps_[0-9a-z]{16}_el");
   static const std::regex port_lock("fastrtps_port[0-9]{1,5}_el");
+  // fast_datasharing_<vendor 01.0f>.<host id, 2 octets>.<pid, low octet first>.<…>_<entity>
+  static const std::regex pool(
+      "fast_datasharing_01\\.0f\\.[0-9a-f]{2}\\.[0-9a-f]{2}\\.([0-9a-f]{2})\\.([0-9a-f]{2})\\..*");
   std::size_t removed = 0;
   std::error_code ignored;
   for (const auto& name : entries(dir_)) {
     if (before_.count(name) > 0) continue;
+    if (std::smatch octets; std::regex_match(name, octets, pool)) {
+      const unsigned pid16 = static_cast<unsigned>(std::stoul(octets[1].str(), nullptr, 16) |
+                                                   (std::stoul(octets[2].str(), nullptr, 16) << 8));
+      if (old_enough(dir_ / name) && !process_alive_with_low_pid(pid16) &&
+          std::filesystem::remove(dir_ / name, ignored))
+        ++removed;
+      continue;
+    }
     const bool segment = std::regex_match(name, segment_lock);
     const bool port = !segment && std::regex_match(name, port_lock);
     if (!segment && !port) continue;

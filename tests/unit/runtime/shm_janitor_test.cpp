@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 
 namespace maglev::runtime {
@@ -66,6 +67,38 @@ TEST_F(ShmJanitorTest, WithoutADomainEveryPortCounts) {
   make("fastrtps_port7411", std::chrono::seconds(5));
   EXPECT_EQ(janitor.sweep(), 1u);
   EXPECT_FALSE(exists("fastrtps_port7411"));
+}
+
+// A data-sharing pool's name carries the low 16 bits of its writer's pid (octets 4 and 5 of
+// the GUID prefix, low first): kept while a process with them runs, removed once none does.
+TEST_F(ShmJanitorTest, RemovesADataSharingPoolWhoseWritersProcessIsGone) {
+  const auto pool = [](unsigned pid16) {
+    char name[96];
+    std::snprintf(name, sizeof name,
+                  "fast_datasharing_01.0f.78.fd.%02x.%02x.9a.2e.00.00.00.00_0.0.1.3", pid16 & 0xFFu,
+                  (pid16 >> 8) & 0xFFu);
+    return std::string(name);
+  };
+  const auto low_pid_in_use = [](unsigned pid16) {
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string n = entry.path().filename().string();
+      if (!n.empty() && n.find_first_not_of("0123456789") == std::string::npos &&
+          (std::stoul(n) & 0xFFFFUL) == pid16)
+        return true;
+    }
+    return false;
+  };
+  unsigned gone = 0xFFFF;
+  while (low_pid_in_use(gone)) --gone;
+  const unsigned mine = static_cast<unsigned>(getpid()) & 0xFFFFu;
+  const ShmJanitor janitor(dir_, kDomain);
+  for (const auto& name : {pool(gone), pool(mine)}) {
+    std::ofstream(dir_ / name) << "x";
+    fs::last_write_time(dir_ / name, fs::file_time_type::clock::now() - std::chrono::seconds(5));
+  }
+  EXPECT_EQ(janitor.sweep(), 1u);
+  EXPECT_FALSE(exists(pool(gone)));
+  EXPECT_TRUE(exists(pool(mine))) << "its writer's process runs";
 }
 
 }  // namespace

@@ -60,6 +60,8 @@ struct DdsSettings {
   std::vector<UdpEndpoint> peers;                          // peers (port 0: the domain's ports)
   // DDS-Security on: the directory maglev-security init wrote ("" = off).
   std::filesystem::path security_dir;
+  // Data-sharing delivery for the lockstep data profiles (runtime::DdsContext).
+  bool data_sharing = false;
 };
 
 // The partition every entity of the run lives in: two runs (or two launches) never meet.

@@ -1,7 +1,7 @@
 #pragma once
 // Settings every process of a run agrees on, from the scenario with command-line overrides:
 // where its DDS traffic goes (--domain, --run-id, --session, --qos, --transport, --interface,
-// --discovery-server, --peer, --udp-only, --security), --log-level and --record.
+// --discovery-server, --peer, --udp-only, --data-sharing, --security), --log-level and --record.
 
 #include <cstdint>
 #include <filesystem>
@@ -51,6 +51,7 @@ struct RunOptions {
   std::vector<std::string> discovery_servers;
   std::vector<std::string> peers;
   bool udp_only = false;
+  bool data_sharing = false;
   std::optional<std::string> security;
   std::optional<std::string> log_level;
   std::optional<std::string> record;
@@ -59,7 +60,7 @@ struct RunOptions {
 };
 
 // Where the DDS traffic goes: --domain, --run-id, --session, --qos, --transport, --interface,
-// --discovery-server, --peer, --udp-only, --security; and --log-level.
+// --discovery-server, --peer, --udp-only, --data-sharing, --security; and --log-level.
 void add_dds_options(CLI::App& app, RunOptions& options);
 // Those and what a run's every process is told: --record FILE, --live-feed, --group.
 void add_run_options(CLI::App& app, RunOptions& options);

@@ -3,7 +3,9 @@
 // transports and discovery of the run's DdsSettings, and DDS-Security when it names a lab's
 // security directory), one publisher and one subscriber in the
 // run's partition, and every topic. Deletes them all, in reverse order, when it goes.
-// Listeners passed in must outlive the context.
+// Listeners passed in must outlive the context. With DdsSettings::data_sharing the lockstep
+// data profiles use Fast DDS data-sharing between processes of one host, and the teardown
+// waits for the readers' writers to go first (quiesce_shared_readers).
 
 #include <cstdint>
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -21,6 +23,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "maglev/core/topics.hpp"
 #include "maglev/deployment/dds_settings.hpp"
@@ -76,7 +79,11 @@ class DdsContext {
 
  private:
   class Matches;
+  void quiesce_shared_readers();
+
   std::unique_ptr<Matches> matches_;  // outlives the participant (its listener)
+  bool data_sharing_ = false;
+  std::vector<eprosima::fastdds::dds::DataReader*> shared_readers_;  // data-sharing readers
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

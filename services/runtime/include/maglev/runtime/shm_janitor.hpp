@@ -7,6 +7,9 @@
 // domain only, and files at least a second old — another launch running beside it (another
 // domain, or one just starting) creates its files and then locks them, and a sweep that
 // locked one in between broke that participant's shared memory (seen in CI).
+// Data-sharing pools (fast_datasharing_<writer GUID>_<entity>, runs with --data-sharing) have
+// no lock: their GUID prefix carries the low 16 bits of the writer's pid, and a pool is left
+// over when no running process has such a pid.
 
 #include <cstddef>
 #include <cstdint>
@@ -23,8 +26,9 @@ class ShmJanitor {
   // ports of any domain.
   explicit ShmJanitor(std::filesystem::path dir = "/dev/shm",
                       std::optional<std::uint32_t> domain = std::nullopt);
-  // Removes the Fast DDS files that appeared since construction and whose lock is free;
-  // returns how many segments and ports it removed.
+  // Removes the Fast DDS files that appeared since construction and whose lock is free (or,
+  // for a data-sharing pool, whose writer's process is gone); returns how many segments,
+  // ports and pools it removed.
   std::size_t sweep() const;
 
  private:
