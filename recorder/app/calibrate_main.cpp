@@ -282,10 +282,8 @@ maggy_shadow::MaggyMeasuredRun maggy_measured_run(const recording::Recording& re
 }
 
 // A run under an open-loop controller had the magnet off the rig: it could not have hovered.
-bool recorded_open_loop(const recording::Recording& recording, const std::string& file) {
-  const scenario::LoadedScenario own = scenario::parse_scenario(
-      recording.run_value("scenario"), file + " (its scenario)", scenario::PlanMode::kSkip);
-  return std::any_of(own.scenario.participant().begin(), own.scenario.participant().end(),
+bool has_open_loop_controller(const scenario::Scenario& scenario) {
+  return std::any_of(scenario.participant().begin(), scenario.participant().end(),
                      [](const scenario::Participant& p) {
                        return p.has_maggy_controller() && p.maggy_controller().open_loop();
                      });
@@ -299,7 +297,14 @@ int calibrate_maggy(const Arguments& args, const recording::Recording& recording
   } catch (const std::invalid_argument& error) {
     throw runtime::UsageError(std::string("--fit: ") + error.what());
   }
-  const bool no_magnet = args.no_magnet || recorded_open_loop(recording, args.recording);
+  // How the run was made is in its own scenario: `loaded` unless --model named another.
+  bool no_magnet = args.no_magnet;
+  if (!no_magnet && !args.model) no_magnet = has_open_loop_controller(loaded.scenario);
+  if (!no_magnet && args.model)
+    no_magnet = has_open_loop_controller(
+        scenario::parse_scenario(recording.run_value("scenario"),
+                                 args.recording + " (its scenario)", scenario::PlanMode::kSkip)
+            .scenario);
   if (no_magnet && std::find(names.begin(), names.end(), "polarisation") != names.end())
     throw runtime::UsageError(
         "--fit: polarisation: the run was recorded without the magnet (" +

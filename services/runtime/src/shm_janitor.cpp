@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <regex>
 #include <system_error>
 
@@ -38,15 +39,16 @@ bool old_enough(const std::filesystem::path& file) {
   return !error && std::filesystem::file_time_type::clock::now() - written > kMinimumAge;
 }
 
-// Whether a running process has this pid's low 16 bits (all a GUID prefix keeps of it).
-bool process_alive_with_low_pid(unsigned pid16) {
+// The low 16 bits (all a GUID prefix keeps of a pid) of every running process's pid.
+std::set<unsigned> running_low_pids() {
+  std::set<unsigned> pids;
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
     const std::string name = entry.path().filename().string();
     if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    if ((std::stoul(name) & 0xFFFFUL) == pid16) return true;
+    pids.insert(static_cast<unsigned>(std::stoul(name) & 0xFFFFUL));
   }
-  return false;
+  return pids;
 }
 
 bool port_of_domain(const std::string& lock_name, std::uint32_t domain) {
@@ -70,14 +72,15 @@ std::size_t ShmJanitor::sweep() const {
       "fast_datasharing_01\\.0f\\.[0-9a-f]{2}\\.[0-9a-f]{2}\\.([0-9a-f]{2})\\.([0-9a-f]{2})\\..*");
   std::size_t removed = 0;
   std::error_code ignored;
+  std::optional<std::set<unsigned>> running;  // read once, when a pool is found
   for (const auto& name : entries(dir_)) {
     if (before_.count(name) > 0) continue;
     if (std::smatch octets; std::regex_match(name, octets, pool)) {
       const unsigned pid16 = static_cast<unsigned>(std::stoul(octets[1].str(), nullptr, 16) |
                                                    (std::stoul(octets[2].str(), nullptr, 16) << 8));
-      if (old_enough(dir_ / name) && !process_alive_with_low_pid(pid16) &&
-          std::filesystem::remove(dir_ / name, ignored))
-        ++removed;
+      if (!old_enough(dir_ / name)) continue;
+      if (!running) running = running_low_pids();
+      if (running->count(pid16) == 0 && std::filesystem::remove(dir_ / name, ignored)) ++removed;
       continue;
     }
     const bool segment = std::regex_match(name, segment_lock);

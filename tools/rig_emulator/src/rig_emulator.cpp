@@ -9,7 +9,6 @@
 #include "maglev/core/component.hpp"
 #include "maglev/field_sensors/field_sensor_array.hpp"
 #include "maglev/hbridge/hbridge_amplifier.hpp"
-#include "maglev/maggy/field_sources.hpp"
 #include "maglev/maggy/maggy_parameters.hpp"
 #include "maglev/maggy/maggy_plant.hpp"
 #include "maglev/maggy/signals.hpp"
@@ -92,11 +91,6 @@ RigEmulator::RigEmulator(const EmulatorOptions& options)
   if (options_.sensor_count < 1 || options_.sensor_count > rig::kMaxSensors)
     throw std::invalid_argument("emulator: sensor count must be 1..3");
   if (options_.noise_std_t < 0.0) throw std::invalid_argument("emulator: noise must be >= 0");
-  if (!options_.magnet_on_rig) {
-    const maggy::MaggyPlantConfig config = plant_config(options_);
-    sources_ = std::make_unique<maggy::FieldSources>(config.params, config.options);
-    sensor_positions_m_ = config.params.field_sensor_positions_m;
-  }
   equilibrium_z_m_ = plant_->equilibrium().z_m;
   truth_.state = {};
   for (int i = 0; i < 12; ++i) truth_.state[static_cast<std::size_t>(i)] = plant_->state().x(i);
@@ -151,11 +145,13 @@ std::vector<std::uint8_t> RigEmulator::step() {
 
   // Record k: the plant's truth (field with the currents held over k − 1), the sensors.
   Signal truth = output_of(*plant_, {}, ctx);
-  if (sources_) {
+  if (!options_.magnet_on_rig) {
     // No magnet: the base's and the coils' field, the currents held over k − 1 (as the plant's).
     MagnetTruth without = truth.get<MagnetTruth>();
-    for (std::size_t s = 0; s < sensor_positions_m_.size() && s < kFieldSensors; ++s) {
-      const Eigen::Vector3d b = sources_->field_at(sensor_positions_m_[s], held_currents_a_);
+    const maggy::MaggyModel& model = plant_->model();
+    const auto& sensors = model.params().field_sensor_positions_m;
+    for (std::size_t s = 0; s < sensors.size() && s < kFieldSensors; ++s) {
+      const Eigen::Vector3d b = model.sources().field_at(sensors[s], held_currents_a_);
       for (std::size_t axis = 0; axis < 3; ++axis)
         without.field_t[s][axis] = b(static_cast<Eigen::Index>(axis));
     }

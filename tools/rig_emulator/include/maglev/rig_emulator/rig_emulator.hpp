@@ -18,7 +18,6 @@
 // is released by the first valid non-zero command; it DROPS when it touches the base or
 // leaves the rig (it then lies where it fell, and the stream goes on).
 
-#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -35,7 +34,6 @@
 
 namespace maglev::maggy {
 class MaggyPlant;
-class FieldSources;
 }  // namespace maglev::maggy
 namespace maglev::field_sensors {
 class FieldSensorArray;
@@ -128,11 +126,7 @@ class RigEmulator {
   std::unique_ptr<maggy::MaggyPlant> plant_;
   std::unique_ptr<field_sensors::FieldSensorArray> sensors_;
   std::unique_ptr<hbridge::HBridgeAmplifier> amplifier_;
-  // Without the magnet only: the sources, where the sensors are, the coils' currents held
-  // over the last sample.
-  std::unique_ptr<maggy::FieldSources> sources_;
-  std::vector<Eigen::Vector3d> sensor_positions_m_;
-  std::array<double, kSolenoids> held_currents_a_{};
+  std::array<double, kSolenoids> held_currents_a_{};  // the coils' mean over the last sample
   double equilibrium_z_m_ = 0.0;
   rig::CommandParser parser_;
   rig::Duties firmware_duties_{};  // what the H-bridges apply
