@@ -315,6 +315,60 @@ TEST(Lockstep, AProcessThatHangsAfterTheRunIsNamedAndKilled) {
   EXPECT_TRUE(find_processes({std::to_string(domain), "--qos"}).empty()) << "processes left behind";
 }
 
+// The clock's result is written while it is still on the bus, before its DDS teardown: in CI
+// (2026-12-24) a clock hung in that teardown after "run complete", and its result, then
+// written after it, was lost with the run. The wrapper hands the clock a FIFO for its result,
+// stops it the moment it opens it, and counts its threads: Fast DDS's are still there.
+TEST(Lockstep, TheClocksResultIsWrittenBeforeItsDdsTeardown) {
+  TempDir dir;
+  const auto bin = dir.path("bin");
+  std::filesystem::create_directory(bin);
+  for (const auto& entry : std::filesystem::directory_iterator(bin_dir()))
+    std::filesystem::create_symlink(entry.path(), bin / entry.path().filename());
+  std::filesystem::remove(bin / "maglev-run");
+  std::filesystem::copy_file(bin_dir() / "maglev-run", bin / "maglev-run");
+  std::filesystem::remove(bin / "maglev-clock");
+  const auto threads_file = dir.path("clock_threads");
+  const auto wrapper =
+      dir.write("bin/maglev-clock",
+                "#!/usr/bin/env python3\n"
+                "import os, shutil, signal, subprocess, sys\n"
+                "args = sys.argv[1:]\n"
+                "at = args.index('--result-json') + 1\n"
+                "result = args[at]\n"
+                "args[at] = result + '.fifo'\n"
+                "os.mkfifo(args[at])\n"
+                "env = dict(os.environ, MAGLEV_LAUNCHER_PID=str(os.getpid()))\n"
+                "clock = subprocess.Popen(['" +
+                    (bin_dir() / "maglev-clock").string() +
+                    "'] + args, env=env)\n"
+                    "fifo = os.open(args[at], os.O_RDONLY)\n"
+                    "os.kill(clock.pid, signal.SIGSTOP)\n"
+                    "threads = len(os.listdir('/proc/%d/task' % clock.pid))\n"
+                    "os.kill(clock.pid, signal.SIGCONT)\n"
+                    "open('" +
+                    threads_file.string() +
+                    "', 'w').write(str(threads))\n"
+                    "with os.fdopen(fifo, 'rb') as src, open(result, 'wb') as dst:\n"
+                    "  shutil.copyfileobj(src, dst)\n"
+                    "os.remove(args[at])\n"
+                    "sys.exit(clock.wait())\n");
+  std::filesystem::permissions(wrapper, std::filesystem::perms::owner_all);
+  const auto file = short_damped(dir);
+  const auto r =
+      run_command({(bin / "maglev-run").string(), file, "--domain", std::to_string(test_domain(76)),
+                   "--summary-json", dir.path("s.json").string()},
+                  seconds(90));
+  ASSERT_FALSE(r.timed_out) << r.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_json(dir.path("s.json"))["participants"]["sensors"]["samples"], 300);
+  // Alone, after its teardown, the clock has one thread; Fast DDS runs several of its own.
+  std::ifstream threads(threads_file);
+  int count = 0;
+  ASSERT_TRUE(threads >> count) << "the wrapper did not see the clock write its result";
+  EXPECT_GT(count, 3) << "threads when the result was written";
+}
+
 TEST(Lockstep, AModelErrorStopsTheRunAndIsNamed) {
   TempDir dir;
   // 20 kN down for 0.1 s drives the bogie onto the rail.

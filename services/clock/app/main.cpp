@@ -81,14 +81,14 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       };
     }
-    nlohmann::json result;
-    const int code = clock::run_clock(clock, result);
-    result["exit_code"] = code;
-    if (const auto& path = result_json) {
-      std::ofstream out(*path);
-      out << result.dump(2) << "\n";
-      if (!out) spdlog::error("cannot write {}", *path);
+    if (result_json) {
+      clock.on_result = [&file = *result_json](const nlohmann::json& result) {
+        std::ofstream out(file);
+        out << result.dump(2) << "\n";
+        if (!out) spdlog::error("cannot write {}", file);
+      };
     }
-    return code;
+    nlohmann::json result;
+    return clock::run_clock(clock, result);
   });
 }

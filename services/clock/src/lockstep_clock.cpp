@@ -619,7 +619,10 @@ int Clock::run_locked(std::unique_lock<std::mutex>& lock, nlohmann::json& result
 
 int run_clock(const ClockOptions& options, nlohmann::json& result) {
   Clock clock(options);
-  return clock.run_and_tell(result);
+  const int code = clock.run_and_tell(result);
+  result["exit_code"] = code;
+  if (options.on_result) options.on_result(result);
+  return code;  // ~Clock deletes the DDS entities
 }
 
 }  // namespace maglev::clock

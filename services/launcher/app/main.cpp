@@ -153,16 +153,6 @@ void write_json(const std::string& path, const nlohmann::json& value) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-std::optional<nlohmann::json> read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 // On a host without the clock: the run's progress and end, from the statuses and grants.
 class RemoteProgress {
  public:
@@ -415,7 +405,7 @@ int run_distributed(const LaunchOptions& args, const scenario::LoadedScenario& l
   remote.reset();
   std::optional<nlohmann::json> clock_result;
   if (launch.clock) {
-    clock_result = read_json(supervise.result_file);
+    clock_result = launcher::read_json(supervise.result_file);
     std::filesystem::remove(supervise.result_file);
   }
   return report_outcome(args, loaded, outcome, launch.clock.has_value(), clock_result,

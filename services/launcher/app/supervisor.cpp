@@ -37,16 +37,6 @@ constexpr auto kTellGrace = std::chrono::milliseconds(500);
 // said, maglev-run waited forever), so it is named with what its threads are doing and killed.
 constexpr auto kExitGrace = std::chrono::seconds(15);
 
-std::optional<nlohmann::json> read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
 bool abnormal(const ChildProcess& child) {
   return child.term_signal() != 0 || child.exit_code() != 0;
 }
@@ -407,6 +397,16 @@ class Supervisor {
 
 Outcome supervise(const SuperviseOptions& options, ProgressLine& progress) {
   return Supervisor(options, progress).run();
+}
+
+std::optional<nlohmann::json> read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace maglev::launcher

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,5 +34,8 @@ struct SuperviseOptions {
 };
 
 Outcome supervise(const SuperviseOptions& options, ProgressLine& progress);
+
+// A JSON file as it is now: nullopt when it is missing or not (yet) whole JSON.
+std::optional<nlohmann::json> read_json(const std::filesystem::path& path);
 
 }  // namespace maglev::launcher

@@ -42,10 +42,14 @@ struct ClockOptions {
   // Called with {step, total, sim_time_s, wall_time_s, steps_per_s, real_time_factor};
   // unset: progress goes to the log.
   std::function<void(const nlohmann::json&)> on_progress;
+  // Called with the run's result (and its "exit_code") while the clock is still on the bus:
+  // a Fast DDS teardown that hangs afterwards (seen in CI) then loses nothing.
+  std::function<void(const nlohmann::json&)> on_result;
   std::string scenario_name;
 };
 
-// Runs the clock; fills `result` (status, digest, timing, metrics) and returns the exit code.
+// Runs the clock; fills `result` (status, digest, timing, metrics, exit_code), hands it to
+// on_result before deleting the clock's DDS entities, and returns the exit code.
 int run_clock(const ClockOptions& options, nlohmann::json& result);
 
 }  // namespace maglev::clock
