@@ -217,6 +217,22 @@ TEST(Groups, ABadGroupIsRefusedBeforeAnythingStarts) {
   EXPECT_NE(r.err.find("bad_group.pbtxt:"), std::string::npos) << r.err;
 }
 
+// Beside a real-time run a shadow reads sample batches in a process of its own; in lockstep it
+// may be grouped (EveryShippedScenarioGroupedGivesItsFusedDigest groups maggy_hover_shadow's).
+TEST(Groups, AShadowBesideARealTimeRunIsNotGrouped) {
+  TempDir dir;
+  const auto file =
+      dir.write("rt_shadow.pbtxt",
+                scenario_variant(source_dir() / "scenarios" / "maggy_hover_shadow.pbtxt", {}) +
+                    "lockstep { mode: REAL_TIME }\n");
+  const auto r = run(file, dir, "rt_shadow", {"--group", "plant,shadow"});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("--group: group 'group_plant_shadow': shadow is an observer beside a "
+                       "real-time run, which reads sample batches in a process of its own"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(Groups, AGroupThatDiesIsNamed) {
   TempDir dir;
   const std::string domain = std::to_string(test_domain(49));

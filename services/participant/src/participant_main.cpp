@@ -56,7 +56,7 @@ void set_lockstep(HostOptions& host, const scenario::LockstepSettings& lockstep,
   host.stall_timeout_s = lockstep.stall_timeout_s;
   host.liveliness_timeout_s = lockstep.liveliness_timeout_s;
   host.record_batches = settings.record && settings.record->batched;
-  host.live_batches = settings.live_feed;
+  host.unwaited_batches = settings.live_feed;
   host.real_time = lockstep.real_time;
 }
 
@@ -68,6 +68,11 @@ int run_group(const scenario::LoadedScenario& loaded, const RunSettings& setting
   host.name = group.name;
   host.dds = settings.dds;
   set_lockstep(host, lockstep, settings);
+  host.unwaited_batches =
+      host.unwaited_batches ||
+      std::any_of(group.members.begin(), group.members.end(), [&](const std::string& member) {
+        return scenario::feeds_batch_fed_observer(plan, member);
+      });
   // Members step in the plan's feedthrough order, as in the fused runner.
   std::vector<std::unique_ptr<Component>> components;
   for (const std::size_t index : plan.feedthrough_order) {
@@ -139,7 +144,8 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
     host.expected_readers.push_back(layout.outside_readers(output.topic, name));
   set_lockstep(host, lockstep, settings);
   host.engine.skip_missing_steps = lockstep.real_time;
-  host.best_effort_inputs = me.observer && lockstep.real_time;
+  host.inputs_from_batches = me.observer && plan.batch_fed_observers;
+  host.unwaited_batches = host.unwaited_batches || scenario::feeds_batch_fed_observer(plan, name);
 
   auto component = scenario::make_component(loaded, name, scenario::Hosting::kOwnProcess);
   spdlog::debug("{} ({}) on domain {}, run {}, period {} steps", name, me.kind,

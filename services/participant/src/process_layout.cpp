@@ -60,6 +60,10 @@ std::vector<ProcessGroup> check_groups(const scenario::ScenarioPlan& plan,
         throw std::invalid_argument(which + ": " + member +
                                     " is a rig bridge, whose serial and safety threads run in "
                                     "a process of their own");
+      if (p.observer && plan.batch_fed_observers)
+        throw std::invalid_argument(which + ": " + member +
+                                    " is an observer beside a real-time run, which reads sample "
+                                    "batches in a process of its own");
       const auto [previous, inserted] = group_of.emplace(member, group.name);
       if (!inserted)
         throw std::invalid_argument(which + ": " + member + " is already in group '" +

@@ -66,6 +66,13 @@ void apply_deployment(const scenario::LoadedScenario& loaded, RunSettings& setti
   }
 }
 
+// Beside a real-time run the observers read sample batches (plan.hpp).
+scenario::ScenarioPlan with_observers_fed(const scenario::LoadedScenario& loaded,
+                                          scenario::ScenarioPlan plan) {
+  if (!scenario::effective_lockstep(loaded.scenario).real_time) return plan;
+  return scenario::with_batch_fed_observers(std::move(plan));
+}
+
 // The scenario's groups, or the command line's instead; checked against the plan.
 std::vector<ProcessGroup> resolve_groups(const RunOptions& options,
                                          const scenario::LoadedScenario& loaded,
@@ -74,7 +81,7 @@ std::vector<ProcessGroup> resolve_groups(const RunOptions& options,
   if (!options.groups.empty()) {
     for (const auto& text : options.groups) groups.push_back(parse_group(text));
     try {
-      groups = check_groups(loaded.plan, std::move(groups));
+      groups = check_groups(with_observers_fed(loaded, loaded.plan), std::move(groups));
     } catch (const std::exception& error) {
       throw runtime::UsageError(std::string("--group: ") + error.what());
     }
@@ -86,7 +93,7 @@ std::vector<ProcessGroup> resolve_groups(const RunOptions& options,
       groups.push_back(std::move(parsed));
     }
     try {
-      groups = check_groups(loaded.plan, std::move(groups));
+      groups = check_groups(with_observers_fed(loaded, loaded.plan), std::move(groups));
     } catch (const std::exception& error) {
       const auto at = loaded.locations.find("deployment.group");
       throw scenario::ScenarioError(scenario::Diagnostic{loaded.file_label, at.line, at.column,
@@ -270,8 +277,9 @@ std::vector<std::string> dds_arguments(const deployment::DdsSettings& dds) {
 
 scenario::ScenarioPlan effective_plan(const scenario::LoadedScenario& loaded,
                                       const RunSettings& settings) {
-  return settings.record ? scenario::with_recorder(loaded.plan, settings.record->batched)
-                         : loaded.plan;
+  return with_observers_fed(
+      loaded, settings.record ? scenario::with_recorder(loaded.plan, settings.record->batched)
+                              : loaded.plan);
 }
 
 ProcessLayout process_layout(const scenario::ScenarioPlan& plan, const RunSettings& settings) {

@@ -253,6 +253,7 @@ int bridge(const BridgeOptions& args) {
   rig_bridge::BridgeSetup setup;
   setup.name = name;
   setup.settings = settings;
+  setup.feeds_observer = scenario::feeds_batch_fed_observer(plan, name);
   setup.lockstep = scenario::effective_lockstep(loaded.scenario);
   setup.base_step_ns = plan.base_step_ns;
   setup.period_steps = me.period_steps;

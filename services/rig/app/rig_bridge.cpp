@@ -82,7 +82,7 @@ RigBridge::RigBridge(BridgeSetup setup, const rig_io::SerialPort& port)
                           StatusMask::data_available()));
   batches_ = runtime::make_sample_batch_writer(*dds_, setup_.name, settings.dds.run_id,
                                                settings.record && settings.record->batched,
-                                               settings.live_feed);
+                                               settings.live_feed || setup_.feeds_observer);
   publisher_.record_to(batches_.get());
   runtime::SessionOptions session;
   session.name = setup_.name;
@@ -369,6 +369,9 @@ void RigBridge::on_records(const std::vector<rig::DecodedRecord>& records) {
     stage_record(decoded, point, staged);
   }
   write_read(staged);
+  // A batch-fed shadow then steps this read's records in the loop's idle time, after the
+  // command, rather than half a window's at once over the next commands (docs/benchmarks.md).
+  if (batches_ && setup_.feeds_observer && !staged.fields.empty()) batches_->flush(published_step_);
   if (!records.empty()) burst_phase_.observe_read_end(last_sample);
   if (placed) measure_jitter(*placed);
 }

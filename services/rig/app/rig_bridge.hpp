@@ -49,6 +49,7 @@ namespace maglev::rig_bridge {
 struct BridgeSetup {
   std::string name;
   participant::RunSettings settings;
+  bool feeds_observer = false;  // a batch-fed observer (a shadow) reads its outputs: batches
   scenario::LockstepSettings lockstep;
   std::int64_t base_step_ns = 0;
   std::uint32_t period_steps = 1;

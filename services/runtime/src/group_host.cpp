@@ -250,7 +250,7 @@ GroupHost::Impl::Impl(GroupHostOptions options) : options_(std::move(options)) {
   }
 
   batches_ = make_sample_batch_writer(*dds_, options_.name, options_.dds.run_id,
-                                      options_.record_batches, options_.live_batches);
+                                      options_.record_batches, options_.unwaited_batches);
   for (auto& member : members_) member->publisher->record_to(batches_.get());
   session_ = std::make_unique<LockstepSession>(
       *dds_,

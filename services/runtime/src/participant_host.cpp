@@ -2,8 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <map>
 
 #include "maglev/core/digest.hpp"
 #include "maglev/core/run_metrics.hpp"
@@ -15,10 +18,12 @@
 #include "maglev/runtime/sample_batch_writer.hpp"
 #include "maglev/runtime/signal_codec.hpp"
 #include "maglev/runtime/take_decoded.hpp"
+#include "maglev_commonPubSubTypes.h"
 
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
 
 std::string describe_unmatched(const DdsContext& dds,
                                const std::vector<std::pair<std::string, DataWriter*>>& writers,
@@ -81,8 +86,7 @@ class ParticipantHost::Impl final : public LockstepTask {
   int run() { return session_->run(); }
 
   std::string unmatched_connections() override {
-    return describe_unmatched(*dds_, writers_, options_.expected_readers, readers_,
-                              options_.expected_writers,
+    return describe_unmatched(*dds_, writers_, options_.expected_readers, readers_, reader_writers_,
                               batches_ ? batches_->expected_writer() : nullptr);
   }
   void grant_through(std::int64_t step) override {
@@ -134,6 +138,25 @@ class ParticipantHost::Impl final : public LockstepTask {
     std::shared_ptr<void> sample_;  // one buffer per reader: readers' callbacks run concurrently
   };
 
+  // Beside a real-time run, every input from its writers' sample batches (HostOptions).
+  class BatchListener final : public DataReaderListener {
+   public:
+    explicit BatchListener(Impl& host) : host_(host) {}
+    void on_data_available(DataReader* reader) override {
+      try {
+        SampleInfo info;
+        while (reader->take_next_sample(&batch_, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) host_.on_batch(batch_);
+      } catch (const std::exception& error) {
+        host_.session_->fail(std::string("sample batches: ") + error.what());
+      }
+    }
+
+   private:
+    Impl& host_;
+    control::SampleBatch batch_;
+  };
+
   void on_input(std::size_t index, const Stamp& stamp, Signal value) {
     session_->update([&] {
       if (stamp.run_id != options_.dds.run_id)
@@ -141,6 +164,31 @@ class ParticipantHost::Impl final : public LockstepTask {
                             std::to_string(stamp.run_id) + ", expected " +
                             std::to_string(options_.dds.run_id));
       engine_.push_input(index, stamp.step, std::move(value));
+      engine_.run();
+    });
+  }
+  // The batch's samples of this participant's inputs, as if each had come on its topic.
+  void on_batch(const control::SampleBatch& batch) {
+    const std::string& writer = batch.participant();
+    if (std::find(reader_writers_.begin(), reader_writers_.end(), writer) == reader_writers_.end())
+      return;  // nothing of ours: the recorder's, a controller's, this participant's own
+    session_->update([&] {
+      const auto& inputs = component_.inputs();
+      for (const control::RecordedSample& recorded : batch.samples()) {
+        const auto input = batch_input_of_.find(recorded.topic());
+        if (input == batch_input_of_.end()) continue;
+        const std::size_t j = input->second;
+        if (options_.expected_writers[j] != writer) continue;
+        const SignalCodec& codec = codec_for(inputs[j].signal_type);
+        codec.deserialize(recorded.cdr().data(), recorded.cdr().size(), batch_samples_[j].get());
+        Signal value;
+        const Stamp stamp = codec.decode(batch_samples_[j].get(), value);
+        if (stamp.run_id != options_.dds.run_id)
+          throw ProtocolError("input '" + inputs[j].topic + "' (in " + writer +
+                              "'s sample batch) carries run id " + std::to_string(stamp.run_id) +
+                              ", expected " + std::to_string(options_.dds.run_id));
+        engine_.push_input(j, stamp.step, std::move(value));
+      }
       engine_.run();
     });
   }
@@ -154,6 +202,10 @@ class ParticipantHost::Impl final : public LockstepTask {
   StepEngine engine_;
   OutputPublisher publisher_;
   std::vector<std::unique_ptr<InputListener>> listeners_;
+  std::unique_ptr<BatchListener> batch_listener_;
+  std::map<std::string, std::size_t> batch_input_of_;  // input topic -> port
+  std::vector<std::shared_ptr<void>> batch_samples_;   // per port, a decoding buffer
+  std::vector<std::string> reader_writers_;            // per reader, the writer it expects
   std::vector<NamedWriter> writers_;
   std::vector<std::pair<std::string, DataReader*>> readers_;
   std::unique_ptr<DdsContext> dds_;
@@ -171,19 +223,36 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
   dds_ = std::make_unique<DdsContext>(options_.name, options_.dds);
   writers_ = create_output_writers(*dds_, publisher_);
   const auto& inputs = component_.inputs();
-  for (std::size_t j = 0; j < inputs.size(); ++j) {
-    const SignalCodec& codec = codec_for(inputs[j].signal_type);
-    listeners_.push_back(std::make_unique<InputListener>(*this, j, codec));
-    readers_.emplace_back(
-        inputs[j].topic,
-        dds_->create_reader(
-            dds_->topic(inputs[j].topic, codec.make_type_support()),
-            options_.best_effort_inputs ? kObserverReaderProfile : kDataReaderProfile,
-            listeners_.back().get(), StatusMask::data_available()));
+  if (options_.inputs_from_batches && !inputs.empty()) {
+    // One reader of every batch; it expects each writer of an input (their batch writers).
+    batch_listener_ = std::make_unique<BatchListener>(*this);
+    DataReader* reader = dds_->create_reader(sample_batch_topic(*dds_), kObserverReaderProfile,
+                                             batch_listener_.get(), StatusMask::data_available());
+    for (std::size_t j = 0; j < inputs.size(); ++j) {
+      batch_input_of_.emplace(inputs[j].topic, j);
+      batch_samples_.push_back(codec_for(inputs[j].signal_type).make_sample());
+      const std::string& writer = options_.expected_writers.at(j);
+      if (std::find(reader_writers_.begin(), reader_writers_.end(), writer) ==
+          reader_writers_.end()) {
+        reader_writers_.push_back(writer);
+        readers_.emplace_back(topics::kRecordBatch, reader);
+      }
+    }
+  } else {
+    reader_writers_ = options_.expected_writers;
+    for (std::size_t j = 0; j < inputs.size(); ++j) {
+      const SignalCodec& codec = codec_for(inputs[j].signal_type);
+      listeners_.push_back(std::make_unique<InputListener>(*this, j, codec));
+      readers_.emplace_back(
+          inputs[j].topic,
+          dds_->create_reader(dds_->topic(inputs[j].topic, codec.make_type_support()),
+                              kDataReaderProfile, listeners_.back().get(),
+                              StatusMask::data_available()));
+    }
   }
   if (!component_.outputs().empty()) {
     batches_ = make_sample_batch_writer(*dds_, options_.name, options_.dds.run_id,
-                                        options_.record_batches, options_.live_batches);
+                                        options_.record_batches, options_.unwaited_batches);
     publisher_.record_to(batches_.get());
   }
   session_ = std::make_unique<LockstepSession>(

@@ -44,8 +44,8 @@ std::unique_ptr<SampleBatchWriter> make_sample_batch_writer(DdsContext& dds,
                                                             const std::string& participant,
                                                             std::uint32_t run_id,
                                                             bool recorded_batches,
-                                                            bool live_batches) {
-  if (!recorded_batches && !live_batches) return nullptr;
+                                                            bool unwaited_batches) {
+  if (!recorded_batches && !unwaited_batches) return nullptr;
   return std::make_unique<SampleBatchWriter>(dds, participant, run_id, recorded_batches);
 }
 

@@ -278,6 +278,26 @@ ScenarioPlan with_recorder(ScenarioPlan plan, bool batched) {
   return plan;
 }
 
+ScenarioPlan with_batch_fed_observers(ScenarioPlan plan) {
+  plan.batch_fed_observers = true;
+  const std::set<std::string> observers = plan.observers();
+  for (auto& [topic, consumers] : plan.consumers_of_topic)
+    std::erase_if(consumers, [&](const std::string& name) { return observers.count(name) > 0; });
+  return plan;
+}
+
+bool feeds_batch_fed_observer(const ScenarioPlan& plan, std::string_view participant) {
+  if (!plan.batch_fed_observers) return false;
+  for (const ParticipantPlan& observer : plan.participants) {
+    if (!observer.observer) continue;
+    for (const maglev::PortDecl& input : observer.inputs)
+      if (const auto found = plan.producer_of_topic.find(input.topic);
+          found != plan.producer_of_topic.end() && found->second == participant)
+        return true;
+  }
+  return false;
+}
+
 bool valid_participant_name(std::string_view name) {
   if (name.empty()) return false;
   for (const char c : name) {

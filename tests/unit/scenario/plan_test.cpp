@@ -88,6 +88,25 @@ TEST(ScenarioPlan, TopicProducersAndConsumers) {
   EXPECT_EQ(plan.consumers_of_topic, consumers);
 }
 
+// Beside a real-time run the shadow reads the bridge's sample batches: it is nobody's reader
+// of the loop's topics (so the bridge's writers neither wait for it nor deliver to it), and
+// the bridge, whose outputs it reads, publishes batches.
+TEST(ScenarioPlan, BesideARealTimeRunTheObserverReadsBatchesNotTheLoopsTopics) {
+  const LoadedScenario loaded = load_shipped("maggy_rig_emulated_shadow.pbtxt");
+  const std::string field = loaded.plan.participant("bridge").outputs.at(0).topic;
+  EXPECT_EQ(loaded.plan.consumers_of_topic.at(field),
+            (std::vector<std::string>{"controller", "shadow"}));
+  EXPECT_FALSE(feeds_batch_fed_observer(loaded.plan, "bridge"));
+
+  const ScenarioPlan plan = with_batch_fed_observers(loaded.plan);
+  EXPECT_TRUE(plan.batch_fed_observers);
+  EXPECT_EQ(plan.consumers_of_topic.at(field), (std::vector<std::string>{"controller"}));
+  EXPECT_TRUE(feeds_batch_fed_observer(plan, "bridge"));
+  EXPECT_FALSE(feeds_batch_fed_observer(plan, "controller"));
+  EXPECT_FALSE(feeds_batch_fed_observer(plan, "shadow"));
+  EXPECT_EQ(with_batch_fed_observers(plan).consumers_of_topic, plan.consumers_of_topic);
+}
+
 TEST(ScenarioPlan, ParticipantsCarryKindExecutablePeriodAndPorts) {
   const ScenarioPlan plan = load_shipped("bogie_damped.pbtxt").plan;
   EXPECT_EQ(plan.base_step_ns, 100'000);

@@ -27,7 +27,8 @@ std::string default_group_name(const std::vector<std::string>& members);
 
 // Checks `groups` against the plan and puts each one's members in scenario order. Throws
 // std::invalid_argument naming the group: a member the scenario does not have, in two groups,
-// a rig bridge (its serial and safety threads stay a process of their own), the recorder, a
+// a rig bridge (its serial and safety threads stay a process of their own), an observer
+// beside a real-time run (plan.batch_fed_observers: it reads batches alone), the recorder, a
 // group of fewer than two, or a name that is not a valid participant name or is already one.
 std::vector<ProcessGroup> check_groups(const scenario::ScenarioPlan& plan,
                                        std::vector<ProcessGroup> groups);

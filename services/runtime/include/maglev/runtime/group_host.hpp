@@ -37,7 +37,7 @@ struct GroupHostOptions {
   double stall_timeout_s = 10.0;
   double liveliness_timeout_s = 0.5;
   bool record_batches = false;
-  bool live_batches = false;
+  bool unwaited_batches = false;  // as HostOptions'
   bool real_time = false;
 };
 

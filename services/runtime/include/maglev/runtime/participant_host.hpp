@@ -35,12 +35,14 @@ struct HostOptions {
   double liveliness_timeout_s = 0.5;  // silence after which the clock counts as lost
   // The run is recorded with batches: hand every published sample to the recorder.
   bool record_batches = false;
-  // Publish the batches for a live viewer too (maglev-run --live); nobody is waited for.
-  bool live_batches = false;
+  // Publish the batches for readers nobody waits for too: a live viewer (maglev-run --live),
+  // an observer beside a real-time run that reads this participant's outputs.
+  bool unwaited_batches = false;
   bool real_time = false;  // steps paced by the wall clock; missing samples skipped, counted
-  // Beside a real-time run (a shadow plant): its inputs are read best effort, so the loop's
-  // writers neither repair nor wait for it; a sample it misses is a step it skips.
-  bool best_effort_inputs = false;
+  // Beside a real-time run (a shadow plant): its inputs are taken from their writers' sample
+  // batches (expected_writers), read best effort: the loop's writers gain no reader, repair
+  // nothing and wait for nothing for it; a batch it misses is steps it skips.
+  bool inputs_from_batches = false;
 };
 
 // Exit codes of participant processes (and of the clock).

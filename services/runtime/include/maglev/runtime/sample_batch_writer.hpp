@@ -49,11 +49,11 @@ class SampleBatchWriter final : public RecordedSampleSink {
 };
 
 // The batch writer of a participant with outputs: one when the run is recorded with batches
-// or fed to a live viewer, else none.
+// or its batches have readers nobody waits for (a live viewer, a batch-fed observer), else none.
 std::unique_ptr<SampleBatchWriter> make_sample_batch_writer(DdsContext& dds,
                                                             const std::string& participant,
                                                             std::uint32_t run_id,
                                                             bool recorded_batches,
-                                                            bool live_batches);
+                                                            bool unwaited_batches);
 
 }  // namespace maglev::runtime

@@ -37,6 +37,8 @@ struct ScenarioPlan {
   std::vector<std::size_t> feedthrough_order;
   std::map<std::string, std::string> producer_of_topic;
   std::map<std::string, std::vector<std::string>> consumers_of_topic;
+  // Set by with_batch_fed_observers(): the observers read their inputs from sample batches.
+  bool batch_fed_observers = false;
 
   // Throws ScenarioError "unknown participant 'x' (scenario has: a, b, c)".
   const ParticipantPlan& participant(std::string_view name) const;
@@ -59,6 +61,17 @@ inline constexpr const char* kRecorderName = topics::kRecorderParticipant;
 // before step 0). Batched recording: it reads the participants' sample batches instead, and
 // the data writers do not wait for it. Idempotent.
 ScenarioPlan with_recorder(ScenarioPlan plan, bool batched = true);
+
+// Beside a real-time run an observer (a shadow plant) reads its inputs from their writers'
+// sample batches, one DDS delivery per half window, instead of from their topics: the loop's
+// writers then gain no reader for it, wait for none, and keep their write order
+// (docs/benchmarks.md "A shadow fed from batches"). The plan with the observers taken out of
+// the topics' consumers. Idempotent.
+ScenarioPlan with_batch_fed_observers(ScenarioPlan plan);
+
+// Whether a batch-fed observer reads an output of `participant`, which then publishes its
+// sample batches whether or not the run is recorded.
+bool feeds_batch_fed_observer(const ScenarioPlan& plan, std::string_view participant);
 
 // Direct-feedthrough graph: an edge p -> c when c reads, with Feedthrough::kDirect, a topic p
 // publishes. Returns the participant indices of one cycle in edge order (the first repeated
