@@ -113,12 +113,14 @@ std::vector<std::string> participant_names(const std::string& text) {
   return names;
 }
 
-// Every shipped scenario but the rig's, cut short, with everything but its controllers in one
-// group: the fused run's digest.
-TEST(Groups, EveryShippedScenarioGroupedGivesItsFusedDigest) {
+// Every shipped scenario but the rig's, cut short, with every participant apart and with
+// everything but its controllers in one group: the fused run's digest. (Apart, a topic goes on
+// DDS only at the steps its readers read: ProcessLayout::delivery_stride.)
+TEST(Groups, EveryShippedScenarioApartAndGroupedGivesItsFusedDigest) {
   TempDir dir;
   const std::string domain = std::to_string(test_domain(51));
   int checked = 0;
+  int checked_apart = 0;
   for (const auto& entry :
        std::filesystem::recursive_directory_iterator(source_dir() / "scenarios")) {
     if (entry.path().extension() != ".pbtxt") continue;
@@ -142,6 +144,13 @@ TEST(Groups, EveryShippedScenarioGroupedGivesItsFusedDigest) {
           {(bin_dir() / "maglev-design").string(), "--scenario", file.string()}, seconds(120));
       ASSERT_EQ(design.exit_code, 0) << design.err;
     }
+    // A re-run replays a recording it needs made first (integration_recording's Replay tests).
+    if (text.find("  replay {") != std::string::npos) continue;
+    const std::string fused = fused_digest(file, dir);
+    const auto apart = run(file, dir, name + "_apart", {"--domain", domain});
+    ASSERT_EQ(apart.exit_code, 0) << apart.err;
+    EXPECT_EQ(apart.summary["digest"].get<std::string>(), fused) << "apart";
+    ++checked_apart;
     std::string group;
     for (const auto& participant : participant_names(text))
       if (participant.find("controller") == std::string::npos)
@@ -149,11 +158,12 @@ TEST(Groups, EveryShippedScenarioGroupedGivesItsFusedDigest) {
     if (group.find(',') == std::string::npos) continue;  // nothing to group
     const auto grouped = run(file, dir, name, {"--domain", domain, "--group", group});
     ASSERT_EQ(grouped.exit_code, 0) << group << "\n" << grouped.err;
-    EXPECT_EQ(grouped.summary["digest"].get<std::string>(), fused_digest(file, dir)) << group;
+    EXPECT_EQ(grouped.summary["digest"].get<std::string>(), fused) << group;
     ++checked;
   }
-  // 37 shipped: 3 against a rig, 14 paper scenarios of one plant and the controller re-run
-  // (a replay and the controller) have nothing to group.
+  // 44 shipped: 7 against a rig (or in real time) and the controller re-run are not run here;
+  // of the 36 left, the paper scenarios of one plant have nothing to group.
+  EXPECT_GE(checked_apart, 36);
   EXPECT_GE(checked, 19);
 }
 

@@ -84,8 +84,11 @@ int run_group(const scenario::LoadedScenario& loaded, const RunSettings& setting
     member.component = components.back().get();
     member.engine = scenario::step_engine_config(plan, me);
     member.engine.skip_missing_steps = lockstep.real_time;
-    for (const auto& output : me.outputs)
+    for (const auto& output : me.outputs) {
       member.outside_readers.push_back(layout.outside_readers(output.topic, group.name));
+      member.delivery_strides.push_back(
+          layout.delivery_stride(output.topic, group.name, me.period_steps));
+    }
     for (const auto& input : me.inputs)
       if (const auto writer = layout.writer_of(input.topic); writer != group.name)
         host.outside_producers[input.topic] = writer;
@@ -140,8 +143,10 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
   host.engine = scenario::step_engine_config(plan, me);
   for (const auto& input : me.inputs)
     host.expected_writers.push_back(layout.writer_of(input.topic));
-  for (const auto& output : me.outputs)
+  for (const auto& output : me.outputs) {
     host.expected_readers.push_back(layout.outside_readers(output.topic, name));
+    host.delivery_strides.push_back(layout.delivery_stride(output.topic, name, me.period_steps));
+  }
   set_lockstep(host, lockstep, settings);
   host.engine.skip_missing_steps = lockstep.real_time;
   host.inputs_from_batches = me.observer && plan.batch_fed_observers;

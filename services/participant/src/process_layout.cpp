@@ -1,6 +1,7 @@
 #include "maglev/participant/process_layout.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -84,6 +85,7 @@ ProcessLayout::ProcessLayout(const scenario::ScenarioPlan& plan, std::vector<Pro
   for (const auto& group : groups_)
     for (const auto& member : group.members) process_of_[member] = group.name;
   for (const auto& p : plan.participants) {
+    period_of_[p.name] = p.period_steps;
     const std::string process = process_of(p.name);
     if (std::find(processes_.begin(), processes_.end(), process) == processes_.end())
       processes_.push_back(process);
@@ -112,6 +114,16 @@ std::vector<std::string> ProcessLayout::outside_readers(const std::string& topic
   auto processes = processes_of(consumers->second);
   std::erase(processes, process);
   return processes;
+}
+
+std::uint32_t ProcessLayout::delivery_stride(const std::string& topic, const std::string& process,
+                                             std::uint32_t writer_period) const {
+  const auto consumers = consumers_of_topic_.find(topic);
+  if (consumers == consumers_of_topic_.end()) return 1;
+  std::uint32_t stride = 0;
+  for (const auto& reader : consumers->second)
+    if (process_of(reader) != process) stride = std::gcd(stride, period_of_.at(reader));
+  return stride != 0 && writer_period != 0 && stride % writer_period == 0 ? stride : 1;
 }
 
 std::string ProcessLayout::writer_of(const std::string& topic) const {

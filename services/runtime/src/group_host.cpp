@@ -109,8 +109,9 @@ class GroupHost::Impl final : public LockstepTask {
     Component* component = nullptr;
     std::unique_ptr<OutputPublisher> publisher;
     std::unique_ptr<StepEngine> engine;
-    std::vector<const NamedWriter*> writers;  // per output: its DDS writer, or nullptr
-    std::vector<std::vector<Route>> routes;   // per output: the members' inputs it feeds
+    std::vector<const NamedWriter*> writers;      // per output: its DDS writer, or nullptr
+    std::vector<std::uint32_t> delivery_strides;  // per output (GroupMember)
+    std::vector<std::vector<Route>> routes;       // per output: the members' inputs it feeds
   };
 
   // A topic read from another process, fanned out to every member input it feeds.
@@ -166,7 +167,8 @@ class GroupHost::Impl final : public LockstepTask {
   void publish(std::size_t m, std::size_t output, const StepContext& ctx, const Signal& value) {
     Member& member = *members_[m];
     void* sample = member.publisher->publish(output, ctx, value);
-    if (const NamedWriter* writer = member.writers[output])
+    if (const NamedWriter* writer = member.writers[output];
+        writer != nullptr && delivered(member.delivery_strides, output, ctx.step))
       write_output(*writer, sample, static_cast<std::int64_t>(ctx.step));
     for (const Route& route : member.routes[output])
       members_[route.member]->engine->push_input(route.input, ctx.step, value);
@@ -207,6 +209,7 @@ GroupHost::Impl::Impl(GroupHostOptions options) : options_(std::move(options)) {
     auto member = std::make_unique<Member>();
     member->name = spec.name;
     member->component = spec.component;
+    member->delivery_strides = spec.delivery_strides;
     member->publisher =
         std::make_unique<OutputPublisher>(options_.dds.run_id, spec.component->outputs());
     member->engine =

@@ -193,8 +193,9 @@ class ParticipantHost::Impl final : public LockstepTask {
     });
   }
   void publish(std::size_t output_index, const StepContext& ctx, const Signal& value) {
-    write_output(writers_[output_index], publisher_.publish(output_index, ctx, value),
-                 static_cast<std::int64_t>(ctx.step));
+    void* sample = publisher_.publish(output_index, ctx, value);
+    if (delivered(options_.delivery_strides, output_index, ctx.step))
+      write_output(writers_[output_index], sample, static_cast<std::int64_t>(ctx.step));
   }
 
   Component& component_;

@@ -13,6 +13,7 @@
 #include "maglev/bogie/signals.hpp"
 #include "maglev/bogie/topics.hpp"
 #include "maglev/core/rng.hpp"
+#include "maglev/participant/process_layout.hpp"
 #include "maglev/scenario/component_factory.hpp"
 #include "maglev/scenario/scenario.hpp"
 
@@ -105,6 +106,26 @@ TEST(ScenarioPlan, BesideARealTimeRunTheObserverReadsBatchesNotTheLoopsTopics) {
   EXPECT_FALSE(feeds_batch_fed_observer(plan, "controller"));
   EXPECT_FALSE(feeds_batch_fed_observer(plan, "shadow"));
   EXPECT_EQ(with_batch_fed_observers(plan).consumers_of_topic, plan.consumers_of_topic);
+}
+
+// DDS carries a topic's samples of the steps its readers in other processes read, and no
+// others: bogie_damped's 0.1 ms plant is read by its 1 ms sensors, so one truth sample in ten
+// goes on DDS (the digest and the batches still take all ten).
+TEST(ProcessLayout, ATopicGoesOnDdsAtTheStepsItsOutsideReadersRead) {
+  const LoadedScenario loaded = load_shipped("bogie_damped.pbtxt");
+  const participant::ProcessLayout apart(loaded.plan, {});
+  EXPECT_EQ(apart.delivery_stride(topics::kBogieTruth, "plant", 1), 10u);
+  EXPECT_EQ(apart.delivery_stride(topics::kBogieGaps, "sensors", 10), 10u);
+  EXPECT_EQ(apart.delivery_stride(topics::kBogieCoilCurrent, "amplifier", 1), 1u);
+  // A writer whose period does not divide its readers' sends every sample.
+  EXPECT_EQ(apart.delivery_stride(topics::kBogieTruth, "plant", 3), 1u);
+  // Read by nobody outside (grouped with its reader), or by a per-topic recorder: all.
+  const participant::ProcessLayout grouped(loaded.plan, {{"g", {"plant", "sensors"}}});
+  EXPECT_EQ(grouped.delivery_stride(topics::kBogieTruth, "g", 1), 1u);
+  const participant::ProcessLayout recorded(with_recorder(loaded.plan, false), {});
+  EXPECT_EQ(recorded.delivery_stride(topics::kBogieTruth, "plant", 1), 1u);
+  const participant::ProcessLayout batched(with_recorder(loaded.plan, true), {});
+  EXPECT_EQ(batched.delivery_stride(topics::kBogieTruth, "plant", 1), 10u);
 }
 
 TEST(ScenarioPlan, ParticipantsCarryKindExecutablePeriodAndPorts) {

@@ -6,6 +6,7 @@
 // every process asks this layout whose readers and writers it must see matched, and the
 // clock which statuses to wait for.
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -45,6 +46,12 @@ class ProcessLayout {
   // The processes other than `process` that read `topic`: its writer waits for exactly these.
   std::vector<std::string> outside_readers(const std::string& topic,
                                            const std::string& process) const;
+  // Which of `topic`'s samples another process reads: every `stride`-th step. The gcd of the
+  // periods of its readers outside `process` when the writer's period `writer_period` divides
+  // it (each reader takes the sample of its own steps, step_engine.hpp), else 1; 1 without
+  // readers. A sample of another step reaches the digest and the batches, not DDS.
+  std::uint32_t delivery_stride(const std::string& topic, const std::string& process,
+                                std::uint32_t writer_period) const;
   // The process that writes `topic`.
   std::string writer_of(const std::string& topic) const;
   // The group a process is, or nullptr.
@@ -59,6 +66,7 @@ class ProcessLayout {
   std::vector<std::string> processes_;
   std::map<std::string, std::string> producer_of_topic_;
   std::map<std::string, std::vector<std::string>> consumers_of_topic_;
+  std::map<std::string, std::uint32_t> period_of_;
 };
 
 }  // namespace maglev::participant

@@ -24,6 +24,8 @@ struct GroupMember {
   StepEngineConfig engine;
   // Per output port, the processes outside the group that read it: a DDS writer only if any.
   std::vector<std::vector<std::string>> outside_readers;
+  // Per output port, as HostOptions::delivery_strides.
+  std::vector<std::uint32_t> delivery_strides;
 };
 
 struct GroupHostOptions {

@@ -22,6 +22,13 @@ using NamedWriter = std::pair<std::string, eprosima::fastdds::dds::DataWriter*>;
 // In output order.
 std::vector<NamedWriter> create_output_writers(DdsContext& dds, const OutputPublisher& outputs);
 
+// Whether output `output`'s sample of `step` goes on DDS, given the per-output strides
+// (HostOptions::delivery_strides: missing or 1, every step).
+inline bool delivered(const std::vector<std::uint32_t>& strides, std::size_t output,
+                      std::uint64_t step) {
+  return output >= strides.size() || strides[output] <= 1 || step % strides[output] == 0;
+}
+
 // Writes a sample the publisher returned; throws naming the topic and step when DDS refuses.
 void write_output(const NamedWriter& writer, void* sample, std::int64_t step);
 

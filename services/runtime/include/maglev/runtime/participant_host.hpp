@@ -29,6 +29,10 @@ struct HostOptions {
   // writes it. The run starts only once exactly these are matched (by name).
   std::vector<std::vector<std::string>> expected_readers;
   std::vector<std::string> expected_writers;
+  // Per output port, which steps' samples go on DDS: those of every n-th step, the only ones
+  // its readers read (ProcessLayout::delivery_stride). Missing or 1: every sample. Each sample
+  // is digested and batched whatever its stride.
+  std::vector<std::uint32_t> delivery_strides;
   std::uint32_t window_steps = 64;  // the clock's window; progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;
