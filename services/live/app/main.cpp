@@ -169,6 +169,8 @@ int serve(const LiveOptions& args) {
       if (layout.process_of(p.name) != p.name)
         options.producer_process[p.name] = layout.process_of(p.name);
     options.topics = info.topics;
+    for (const auto& topic : info.topics)
+      if (layout.delivered_in_blocks(topic.topic)) options.block_topics.insert(topic.topic);
     options.total_steps = plan.total_steps;
     options.base_step_ns = plan.base_step_ns;
     options.feed = parse_feed(args.feed.value_or("auto"));

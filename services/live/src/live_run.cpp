@@ -179,6 +179,26 @@ class LiveRun::Impl {
     std::uint32_t channel_;
   };
 
+  // A topic the run sends in blocks: each sample of a block as if it came on its topic.
+  class BlockListener final : public DataReaderListener {
+   public:
+    BlockListener(Impl& owner, std::string topic, std::uint32_t channel)
+        : owner_(owner), topic_(std::move(topic)), channel_(channel) {}
+    void on_data_available(DataReader* reader) override {
+      SampleInfo info;
+      while (reader->take_next_sample(&block_, &info) == ReturnCode_t::RETCODE_OK)
+        if (info.valid_data)
+          for (const auto& sample : block_.samples())
+            if (sample.topic() == topic_) owner_.on_sample(topic_, channel_, sample.cdr());
+    }
+
+   private:
+    Impl& owner_;
+    std::string topic_;
+    std::uint32_t channel_;
+    control::SampleBatch block_;
+  };
+
   double wall_s() const {
     return std::chrono::duration<double>(SteadyClock::now() - started_).count();
   }
@@ -207,6 +227,13 @@ class LiveRun::Impl {
     for (const auto& topic : found->second) {
       const auto info = std::find_if(options_.topics.begin(), options_.topics.end(),
                                      [&](const auto& t) { return t.topic == topic; });
+      if (options_.block_topics.count(topic) > 0) {
+        block_listeners_.push_back(
+            std::make_unique<BlockListener>(*this, topic, channel_of_topic_.at(topic)));
+        dds_->create_reader(runtime::block_topic(*dds_, topic), kObserverReaderProfile,
+                            block_listeners_.back().get(), StatusMask::data_available());
+        continue;
+      }
       topic_listeners_.push_back(
           std::make_unique<TopicListener>(*this, topic, channel_of_topic_.at(topic)));
       dds_->create_reader(dds_->topic(topic, runtime::raw_type_support(info->type_name)),
@@ -343,6 +370,7 @@ class LiveRun::Impl {
 
   BatchListener batch_listener_{*this};
   std::vector<std::unique_ptr<TopicListener>> topic_listeners_;
+  std::vector<std::unique_ptr<BlockListener>> block_listeners_;
   std::optional<SteadyClock::time_point> ready_seen_at_;  // when every participant was READY
   bool fallback_checked_ = false;
   std::unique_ptr<runtime::RunMonitor> monitor_;

@@ -88,10 +88,13 @@ int run_group(const scenario::LoadedScenario& loaded, const RunSettings& setting
       member.outside_readers.push_back(layout.outside_readers(output.topic, group.name));
       member.delivery_strides.push_back(
           layout.delivery_stride(output.topic, group.name, me.period_steps));
+      member.block_outputs.push_back(layout.delivered_in_blocks(output.topic));
     }
     for (const auto& input : me.inputs)
-      if (const auto writer = layout.writer_of(input.topic); writer != group.name)
+      if (const auto writer = layout.writer_of(input.topic); writer != group.name) {
         host.outside_producers[input.topic] = writer;
+        if (layout.delivered_in_blocks(input.topic)) host.block_inputs.insert(input.topic);
+      }
     host.members.push_back(std::move(member));
   }
   spdlog::debug("{} (a group of {}) on domain {}, run {}", group.name, host.members.size(),
@@ -146,7 +149,10 @@ int run_participant(const ParticipantOptions& options, std::string_view program)
   for (const auto& output : me.outputs) {
     host.expected_readers.push_back(layout.outside_readers(output.topic, name));
     host.delivery_strides.push_back(layout.delivery_stride(output.topic, name, me.period_steps));
+    host.block_outputs.push_back(layout.delivered_in_blocks(output.topic));
   }
+  for (const auto& input : me.inputs)
+    host.block_inputs.push_back(layout.delivered_in_blocks(input.topic));
   set_lockstep(host, lockstep, settings);
   host.engine.skip_missing_steps = lockstep.real_time;
   host.inputs_from_batches = me.observer && plan.batch_fed_observers;

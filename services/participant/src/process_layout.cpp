@@ -90,6 +90,11 @@ ProcessLayout::ProcessLayout(const scenario::ScenarioPlan& plan, std::vector<Pro
     if (std::find(processes_.begin(), processes_.end(), process) == processes_.end())
       processes_.push_back(process);
   }
+  for (const auto& p : plan.participants) {
+    lookahead_of_[p.name] = scenario::lookahead_steps(plan, p);
+    for (const auto& output : p.outputs)
+      if (scenario::may_travel_in_blocks(plan, output.topic)) may_block_.insert(output.topic);
+  }
 }
 
 std::string ProcessLayout::process_of(const std::string& participant) const {
@@ -116,13 +121,29 @@ std::vector<std::string> ProcessLayout::outside_readers(const std::string& topic
   return processes;
 }
 
+bool ProcessLayout::delivered_in_blocks(const std::string& topic) const {
+  if (!may_block_.count(topic)) return false;
+  const std::string& name = producer_of_topic_.at(topic);
+  const std::string process = process_of(name);
+  const auto consumers = consumers_of_topic_.find(topic);
+  if (consumers == consumers_of_topic_.end()) return false;
+  const auto& readers = consumers->second;
+  if (std::none_of(readers.begin(), readers.end(),
+                   [&](const std::string& reader) { return process_of(reader) != process; }))
+    return false;
+  const std::uint32_t period = period_of_.at(name);
+  return lookahead_of_.at(name) > std::max(delivery_stride(topic, process, period), period);
+}
+
 std::uint32_t ProcessLayout::delivery_stride(const std::string& topic, const std::string& process,
                                              std::uint32_t writer_period) const {
   const auto consumers = consumers_of_topic_.find(topic);
   if (consumers == consumers_of_topic_.end()) return 1;
   std::uint32_t stride = 0;
   for (const auto& reader : consumers->second)
-    if (process_of(reader) != process) stride = std::gcd(stride, period_of_.at(reader));
+    if (const auto period = period_of_.find(reader);
+        period != period_of_.end() && process_of(reader) != process)
+      stride = std::gcd(stride, period->second);
   return stride != 0 && writer_period != 0 && stride % writer_period == 0 ? stride : 1;
 }
 

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <nlohmann/json.hpp>
 
 #include "maglev/core/digest.hpp"
@@ -15,10 +16,12 @@
 #include "maglev/runtime/sample_batch_writer.hpp"
 #include "maglev/runtime/signal_codec.hpp"
 #include "maglev/runtime/take_decoded.hpp"
+#include "maglev_commonPubSubTypes.h"
 
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
@@ -111,6 +114,7 @@ class GroupHost::Impl final : public LockstepTask {
     std::unique_ptr<StepEngine> engine;
     std::vector<const NamedWriter*> writers;      // per output: its DDS writer, or nullptr
     std::vector<std::uint32_t> delivery_strides;  // per output (GroupMember)
+    std::vector<SampleBatchWriter*> blocks;       // per output: its block writer, or nullptr
     std::vector<std::vector<Route>> routes;       // per output: the members' inputs it feeds
   };
 
@@ -145,6 +149,60 @@ class GroupHost::Impl final : public LockstepTask {
     std::shared_ptr<void> sample_;  // one buffer per reader: readers' callbacks run concurrently
   };
 
+  // An outside topic that travels in blocks: each sample of a block to every input it feeds.
+  class BlockListener final : public DataReaderListener {
+   public:
+    BlockListener(Impl& host, std::string topic, const SignalCodec& codec,
+                  std::vector<Route> routes)
+        : host_(host),
+          topic_(std::move(topic)),
+          codec_(codec),
+          routes_(std::move(routes)),
+          sample_(codec.make_sample()) {}
+    void on_data_available(DataReader* reader) override {
+      try {
+        SampleInfo info;
+        while (reader->take_next_sample(&block_, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) host_.on_block(*this, block_);
+      } catch (const std::exception& error) {
+        host_.session_->fail("input '" + topic_ + "' (in blocks): " + error.what());
+      }
+    }
+    const std::string& topic() const { return topic_; }
+    const std::vector<Route>& routes() const { return routes_; }
+    Signal decode(const control::RecordedSample& recorded, Stamp& stamp) {
+      codec_.deserialize(recorded.cdr().data(), recorded.cdr().size(), sample_.get());
+      Signal value;
+      stamp = codec_.decode(sample_.get(), value);
+      return value;
+    }
+
+   private:
+    Impl& host_;
+    std::string topic_;
+    const SignalCodec& codec_;
+    std::vector<Route> routes_;
+    std::shared_ptr<void> sample_;
+    control::SampleBatch block_;
+  };
+
+  void on_block(BlockListener& listener, const control::SampleBatch& block) {
+    session_->update([&] {
+      for (const control::RecordedSample& recorded : block.samples()) {
+        if (recorded.topic() != listener.topic()) continue;
+        Stamp stamp;
+        const Signal value = listener.decode(recorded, stamp);
+        if (stamp.run_id != options_.dds.run_id)
+          throw ProtocolError("input '" + listener.topic() + "' carries run id " +
+                              std::to_string(stamp.run_id) + ", expected " +
+                              std::to_string(options_.dds.run_id));
+        for (const Route& route : listener.routes())
+          members_[route.member]->engine->push_input(route.input, stamp.step, value);
+      }
+      run_members();
+    });
+  }
+
   void on_input(const InputListener& listener, const Stamp& stamp, const Signal& value) {
     session_->update([&] {
       if (stamp.run_id != options_.dds.run_id)
@@ -163,13 +221,21 @@ class GroupHost::Impl final : public LockstepTask {
       progress = false;
       for (auto& member : members_) progress = member->engine->run() > 0 || progress;
     }
+    // What went in blocks goes out before the group waits (HostOptions::block_outputs).
+    for (const auto& block : blocks_)
+      if (!block->empty()) block->flush(completed_step());
   }
   void publish(std::size_t m, std::size_t output, const StepContext& ctx, const Signal& value) {
     Member& member = *members_[m];
     void* sample = member.publisher->publish(output, ctx, value);
     if (const NamedWriter* writer = member.writers[output];
-        writer != nullptr && delivered(member.delivery_strides, output, ctx.step))
-      write_output(*writer, sample, static_cast<std::int64_t>(ctx.step));
+        writer != nullptr && delivered(member.delivery_strides, output, ctx.step)) {
+      if (SampleBatchWriter* block = member.blocks[output])
+        block->add(member.publisher->topic(output), ctx.step, ctx.time_ns,
+                   member.publisher->bytes(output));
+      else
+        write_output(*writer, sample, static_cast<std::int64_t>(ctx.step));
+    }
     for (const Route& route : member.routes[output])
       members_[route.member]->engine->push_input(route.input, ctx.step, value);
   }
@@ -177,6 +243,8 @@ class GroupHost::Impl final : public LockstepTask {
   GroupHostOptions options_;
   std::vector<std::unique_ptr<Member>> members_;
   std::vector<std::unique_ptr<InputListener>> listeners_;
+  std::vector<std::unique_ptr<BlockListener>> block_listeners_;
+  std::vector<std::unique_ptr<SampleBatchWriter>> blocks_;
   std::vector<NamedWriter> writers_;  // every output another process reads
   std::vector<std::vector<std::string>> expected_readers_;
   std::vector<std::pair<std::string, DataReader*>> readers_;
@@ -221,16 +289,21 @@ GroupHost::Impl::Impl(GroupHostOptions options) : options_(std::move(options)) {
       const auto& readers =
           i < spec.outside_readers.size() ? spec.outside_readers[i] : std::vector<std::string>{};
       const NamedWriter* writer = nullptr;
+      SampleBatchWriter* block = nullptr;
       if (!readers.empty()) {
-        writers_.emplace_back(
-            outputs[i].topic,
-            dds_->create_writer(
-                dds_->topic(outputs[i].topic, member->publisher->codec(i).make_type_support()),
-                kDataWriterProfile));
+        if (i < spec.block_outputs.size() && spec.block_outputs[i]) {
+          blocks_.push_back(std::make_unique<SampleBatchWriter>(
+              *dds_, block_topic(*dds_, outputs[i].topic), options_.name, options_.dds.run_id));
+          block = blocks_.back().get();
+          writers_.emplace_back(block_topic_name(outputs[i].topic), block->data_writer());
+        } else {
+          writers_.push_back(create_output_writer(*dds_, *member->publisher, i));
+        }
         expected_readers_.push_back(readers);
         writer = &writers_.back();
       }
       member->writers.push_back(writer);
+      member->blocks.push_back(block);
       const auto fed = consumers.find(outputs[i].topic);
       member->routes.push_back(fed == consumers.end() ? std::vector<Route>{} : fed->second);
     }
@@ -245,10 +318,19 @@ GroupHost::Impl::Impl(GroupHostOptions options) : options_(std::move(options)) {
     const Route& first = routes.front();
     const SignalCodec& codec =
         codec_for(members_[first.member]->component->inputs()[first.input].signal_type);
-    listeners_.push_back(std::make_unique<InputListener>(*this, topic, codec, routes));
-    readers_.emplace_back(topic, dds_->create_reader(dds_->topic(topic, codec.make_type_support()),
-                                                     kDataReaderProfile, listeners_.back().get(),
-                                                     StatusMask::data_available()));
+    if (options_.block_inputs.count(topic) > 0) {
+      block_listeners_.push_back(std::make_unique<BlockListener>(*this, topic, codec, routes));
+      readers_.emplace_back(
+          block_topic_name(topic),
+          dds_->create_reader(block_topic(*dds_, topic), kDataReaderProfile,
+                              block_listeners_.back().get(), StatusMask::data_available()));
+    } else {
+      listeners_.push_back(std::make_unique<InputListener>(*this, topic, codec, routes));
+      readers_.emplace_back(
+          topic,
+          dds_->create_reader(dds_->topic(topic, codec.make_type_support()), kDataReaderProfile,
+                              listeners_.back().get(), StatusMask::data_available()));
+    }
     expected_writers_.push_back(outside->second);
   }
 

@@ -6,14 +6,17 @@
 
 namespace maglev::runtime {
 
+NamedWriter create_output_writer(DdsContext& dds, const OutputPublisher& outputs,
+                                 std::size_t output) {
+  const std::string& topic = outputs.topic(output);
+  return {topic, dds.create_writer(dds.topic(topic, outputs.codec(output).make_type_support()),
+                                   kDataWriterProfile)};
+}
+
 std::vector<NamedWriter> create_output_writers(DdsContext& dds, const OutputPublisher& outputs) {
   std::vector<NamedWriter> writers;
-  for (std::size_t i = 0; i < outputs.size(); ++i) {
-    const std::string& topic = outputs.topic(i);
-    writers.emplace_back(topic,
-                         dds.create_writer(dds.topic(topic, outputs.codec(i).make_type_support()),
-                                           kDataWriterProfile));
-  }
+  for (std::size_t i = 0; i < outputs.size(); ++i)
+    writers.push_back(create_output_writer(dds, outputs, i));
   return writers;
 }
 

@@ -91,7 +91,7 @@ class ParticipantHost::Impl final : public LockstepTask {
   }
   void grant_through(std::int64_t step) override {
     engine_.grant_through(step);
-    engine_.run();
+    run_engine();
   }
   std::int64_t completed_step() const override { return engine_.completed_step(); }
   bool finished() const override { return engine_.finished(); }
@@ -164,7 +164,7 @@ class ParticipantHost::Impl final : public LockstepTask {
                             std::to_string(stamp.run_id) + ", expected " +
                             std::to_string(options_.dds.run_id));
       engine_.push_input(index, stamp.step, std::move(value));
-      engine_.run();
+      run_engine();
     });
   }
   // The batch's samples of this participant's inputs, as if each had come on its topic.
@@ -189,12 +189,22 @@ class ParticipantHost::Impl final : public LockstepTask {
                               ", expected " + std::to_string(options_.dds.run_id));
         engine_.push_input(j, stamp.step, std::move(value));
       }
-      engine_.run();
+      run_engine();
     });
+  }
+  // The engine as far as it goes; then what it published in blocks goes out, before it waits.
+  void run_engine() {
+    engine_.run();
+    for (const auto& block : blocks_)
+      if (block && !block->empty()) block->flush(engine_.completed_step());
   }
   void publish(std::size_t output_index, const StepContext& ctx, const Signal& value) {
     void* sample = publisher_.publish(output_index, ctx, value);
-    if (delivered(options_.delivery_strides, output_index, ctx.step))
+    if (!delivered(options_.delivery_strides, output_index, ctx.step)) return;
+    if (const auto& block = blocks_[output_index])
+      block->add(publisher_.topic(output_index), ctx.step, ctx.time_ns,
+                 publisher_.bytes(output_index));
+    else
       write_output(writers_[output_index], sample, static_cast<std::int64_t>(ctx.step));
   }
 
@@ -203,10 +213,11 @@ class ParticipantHost::Impl final : public LockstepTask {
   StepEngine engine_;
   OutputPublisher publisher_;
   std::vector<std::unique_ptr<InputListener>> listeners_;
-  std::unique_ptr<BatchListener> batch_listener_;
-  std::map<std::string, std::size_t> batch_input_of_;  // input topic -> port
-  std::vector<std::shared_ptr<void>> batch_samples_;   // per port, a decoding buffer
-  std::vector<std::string> reader_writers_;            // per reader, the writer it expects
+  std::vector<std::unique_ptr<BatchListener>> batch_listeners_;
+  std::vector<std::unique_ptr<SampleBatchWriter>> blocks_;  // per output: its block writer, or none
+  std::map<std::string, std::size_t> batch_input_of_;       // input topic -> port
+  std::vector<std::shared_ptr<void>> batch_samples_;        // per port, a decoding buffer
+  std::vector<std::string> reader_writers_;                 // per reader, the writer it expects
   std::vector<NamedWriter> writers_;
   std::vector<std::pair<std::string, DataReader*>> readers_;
   std::unique_ptr<DdsContext> dds_;
@@ -222,16 +233,31 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
           [this](std::size_t i, const StepContext& ctx, const Signal& v) { publish(i, ctx, v); }),
       publisher_(options_.dds.run_id, component.outputs()) {
   dds_ = std::make_unique<DdsContext>(options_.name, options_.dds);
-  writers_ = create_output_writers(*dds_, publisher_);
+  const auto blocked = [](const std::vector<bool>& flags, std::size_t i) {
+    return i < flags.size() && flags[i];
+  };
+  for (std::size_t i = 0; i < publisher_.size(); ++i) {
+    if (blocked(options_.block_outputs, i)) {
+      const std::string& topic = publisher_.topic(i);
+      blocks_.push_back(std::make_unique<SampleBatchWriter>(*dds_, block_topic(*dds_, topic),
+                                                            options_.name, options_.dds.run_id));
+      writers_.emplace_back(block_topic_name(topic), blocks_.back()->data_writer());
+    } else {
+      blocks_.emplace_back();
+      writers_.push_back(create_output_writer(*dds_, publisher_, i));
+    }
+  }
   const auto& inputs = component_.inputs();
+  for (const auto& input : inputs)
+    batch_samples_.push_back(codec_for(input.signal_type).make_sample());
   if (options_.inputs_from_batches && !inputs.empty()) {
     // One reader of every batch; it expects each writer of an input (their batch writers).
-    batch_listener_ = std::make_unique<BatchListener>(*this);
-    DataReader* reader = dds_->create_reader(sample_batch_topic(*dds_), kObserverReaderProfile,
-                                             batch_listener_.get(), StatusMask::data_available());
+    batch_listeners_.push_back(std::make_unique<BatchListener>(*this));
+    DataReader* reader =
+        dds_->create_reader(sample_batch_topic(*dds_), kObserverReaderProfile,
+                            batch_listeners_.back().get(), StatusMask::data_available());
     for (std::size_t j = 0; j < inputs.size(); ++j) {
       batch_input_of_.emplace(inputs[j].topic, j);
-      batch_samples_.push_back(codec_for(inputs[j].signal_type).make_sample());
       const std::string& writer = options_.expected_writers.at(j);
       if (std::find(reader_writers_.begin(), reader_writers_.end(), writer) ==
           reader_writers_.end()) {
@@ -243,6 +269,16 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
     reader_writers_ = options_.expected_writers;
     for (std::size_t j = 0; j < inputs.size(); ++j) {
       const SignalCodec& codec = codec_for(inputs[j].signal_type);
+      if (blocked(options_.block_inputs, j)) {
+        // Its writer's blocks: a reader of their own, each sample to this port (on_batch).
+        batch_input_of_.emplace(inputs[j].topic, j);
+        batch_listeners_.push_back(std::make_unique<BatchListener>(*this));
+        readers_.emplace_back(
+            block_topic_name(inputs[j].topic),
+            dds_->create_reader(block_topic(*dds_, inputs[j].topic), kDataReaderProfile,
+                                batch_listeners_.back().get(), StatusMask::data_available()));
+        continue;
+      }
       listeners_.push_back(std::make_unique<InputListener>(*this, j, codec));
       readers_.emplace_back(
           inputs[j].topic,

@@ -15,12 +15,27 @@ Topic* sample_batch_topic(DdsContext& dds) {
                    TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release()));
 }
 
+std::string block_topic_name(const std::string& topic) {
+  return topics::block_topic(topic);
+}
+
+Topic* block_topic(DdsContext& dds, const std::string& topic) {
+  return dds.topic(block_topic_name(topic),
+                   TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release()));
+}
+
 SampleBatchWriter::SampleBatchWriter(DdsContext& dds, const std::string& participant,
                                      std::uint32_t run_id, bool recorder_reads)
-    : recorder_reads_(recorder_reads) {
+    : SampleBatchWriter(dds, sample_batch_topic(dds), participant, run_id) {
+  recorder_reads_ = recorder_reads;
+}
+
+SampleBatchWriter::SampleBatchWriter(DdsContext& dds, Topic* topic, const std::string& participant,
+                                     std::uint32_t run_id)
+    : recorder_reads_(false) {
   batch_.participant(participant);
   batch_.run_id(run_id);
-  writer_ = dds.create_writer(sample_batch_topic(dds), kDataWriterProfile);
+  writer_ = dds.create_writer(topic, kDataWriterProfile);
 }
 
 void SampleBatchWriter::add(const std::string& topic, std::uint64_t step, std::int64_t sim_time_ns,
@@ -36,7 +51,8 @@ void SampleBatchWriter::add(const std::string& topic, std::uint64_t step, std::i
 void SampleBatchWriter::flush(std::int64_t through_step) {
   batch_.through_step(through_step);
   if (!writer_->write(&batch_))
-    throw std::runtime_error("DDS write of the recorder's sample batch failed");
+    throw std::runtime_error("DDS write of a sample batch failed (" + batch_.participant() +
+                             ", through step " + std::to_string(through_step) + ")");
   batch_.samples().clear();
 }
 

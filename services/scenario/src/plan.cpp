@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <queue>
 
 #include "internal.hpp"
@@ -296,6 +297,34 @@ bool feeds_batch_fed_observer(const ScenarioPlan& plan, std::string_view partici
         return true;
   }
   return false;
+}
+
+std::uint64_t lookahead_steps(const ScenarioPlan& plan, const ParticipantPlan& participant) {
+  std::uint64_t lookahead = std::numeric_limits<std::uint64_t>::max();
+  for (const maglev::PortDecl& input : participant.inputs)
+    if (const auto producer = plan.producer_of_topic.find(input.topic);
+        producer != plan.producer_of_topic.end())
+      if (const std::size_t i = plan.index_of(producer->second); i < plan.participants.size())
+        lookahead = std::min<std::uint64_t>(lookahead, plan.participants[i].period_steps);
+  return lookahead;
+}
+
+bool may_travel_in_blocks(const ScenarioPlan& plan, const std::string& topic) {
+  const auto producer = plan.producer_of_topic.find(topic);
+  if (producer == plan.producer_of_topic.end()) return false;
+  const std::size_t w = plan.index_of(producer->second);
+  if (w == plan.participants.size()) return false;
+  const ParticipantPlan& writer = plan.participants[w];
+  if (writer.kind == "rig_bridge" || writer.observer) return false;
+  if (const auto readers = plan.consumers_of_topic.find(topic);
+      readers != plan.consumers_of_topic.end())
+    for (const std::string& name : readers->second) {
+      const std::size_t r = plan.index_of(name);
+      if (r == plan.participants.size()) continue;
+      const std::string& kind = plan.participants[r].kind;
+      if (kind == "rig_bridge" || kind == "recorder") return false;
+    }
+  return lookahead_steps(plan, writer) > writer.period_steps;
 }
 
 bool valid_participant_name(std::string_view name) {

@@ -74,13 +74,23 @@ AccessPolicy access_policy(const scenario::ScenarioPlan& input) {
   for (const auto& participant : plan.participants) {
     std::set<std::string> publish{status_topic(participant.name)};
     std::set<std::string> subscribe{kGrantTopic};
-    for (const auto& port : participant.inputs) subscribe.insert(port.topic);
+    for (const auto& port : participant.inputs) {
+      subscribe.insert(port.topic);
+      if (scenario::may_travel_in_blocks(plan, port.topic))
+        subscribe.insert(topics::block_topic(port.topic));
+    }
+    // Beside a real-time run an observer reads its inputs from the sample batches.
+    if (participant.observer) subscribe.insert(topics::kRecordBatch);
     if (participant.name == scenario::kRecorderName) {
       subscribe.insert(topics::kRecordBatch);
       recorder = {participant.name, sorted(publish), sorted(subscribe)};
       continue;
     }
-    for (const auto& port : participant.outputs) publish.insert(port.topic);
+    for (const auto& port : participant.outputs) {
+      publish.insert(port.topic);
+      if (scenario::may_travel_in_blocks(plan, port.topic))
+        publish.insert(topics::block_topic(port.topic));
+    }
     publish.insert(topics::kRecordBatch);
     policy.identities.push_back({participant.name, sorted(publish), sorted(subscribe)});
   }
@@ -88,11 +98,16 @@ AccessPolicy access_policy(const scenario::ScenarioPlan& input) {
       {kClockIdentity, {kGrantTopic}, sorted({kStatusTopicPattern, kGrantTopic})});
   policy.identities.push_back(std::move(recorder));
   std::set<std::string> everything = data_topics;
+  for (const auto& topic : data_topics)
+    if (scenario::may_travel_in_blocks(plan, topic)) everything.insert(topics::block_topic(topic));
   everything.insert({topics::kRecordBatch, kGrantTopic, kStatusTopicPattern});
   policy.identities.push_back({kObserverIdentity, {}, sorted(everything)});
 
-  for (const auto& topic : command_topics)
+  for (const auto& topic : command_topics) {
     policy.topic_rules.push_back({topic, DataProtection::kEncrypt});
+    if (scenario::may_travel_in_blocks(plan, topic))
+      policy.topic_rules.push_back({topics::block_topic(topic), DataProtection::kEncrypt});
+  }
   policy.topic_rules.push_back({kControlTopicPattern, DataProtection::kEncrypt});
   policy.topic_rules.push_back({kAnyTopicPattern, DataProtection::kNone});
   return policy;

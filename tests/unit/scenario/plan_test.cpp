@@ -128,6 +128,29 @@ TEST(ProcessLayout, ATopicGoesOnDdsAtTheStepsItsOutsideReadersRead) {
   EXPECT_EQ(batched.delivery_stride(topics::kBogieTruth, "plant", 1), 10u);
 }
 
+// bogie_damped's 0.1 ms amplifier knows ten currents per 1 ms command: they travel to the plant
+// in blocks, ten steps per message. Nothing else in that loop knows more than one sample ahead.
+TEST(ProcessLayout, WhatAWriterKnowsAheadTravelsInBlocks) {
+  const LoadedScenario loaded = load_shipped("bogie_damped.pbtxt");
+  const ScenarioPlan& plan = loaded.plan;
+  EXPECT_EQ(lookahead_steps(plan, plan.participant("amplifier")), 10u);
+  EXPECT_EQ(lookahead_steps(plan, plan.participant("plant")), 1u);
+  EXPECT_TRUE(may_travel_in_blocks(plan, topics::kBogieCoilCurrent));
+  EXPECT_FALSE(may_travel_in_blocks(plan, topics::kBogieTruth));
+  EXPECT_FALSE(may_travel_in_blocks(plan, topics::kBogieGaps));
+  EXPECT_FALSE(may_travel_in_blocks(plan, topics::kBogieCoilCommand));
+  const participant::ProcessLayout apart(plan, {});
+  EXPECT_TRUE(apart.delivered_in_blocks(topics::kBogieCoilCurrent));
+  EXPECT_FALSE(apart.delivered_in_blocks(topics::kBogieTruth));
+  // Its reader in its own process, or a per-topic recorder reading it: typed samples.
+  const participant::ProcessLayout grouped(plan, {{"g", {"plant", "amplifier"}}});
+  EXPECT_FALSE(grouped.delivered_in_blocks(topics::kBogieCoilCurrent));
+  const ScenarioPlan per_topic = with_recorder(plan, false);
+  EXPECT_FALSE(may_travel_in_blocks(per_topic, topics::kBogieCoilCurrent));
+  EXPECT_FALSE(
+      participant::ProcessLayout(per_topic, {}).delivered_in_blocks(topics::kBogieCoilCurrent));
+}
+
 TEST(ScenarioPlan, ParticipantsCarryKindExecutablePeriodAndPorts) {
   const ScenarioPlan plan = load_shipped("bogie_damped.pbtxt").plan;
   EXPECT_EQ(plan.base_step_ns, 100'000);

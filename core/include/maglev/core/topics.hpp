@@ -12,6 +12,12 @@ inline constexpr const char* kRecordBatch = "maglev/record/batch";
 // The recorder's reserved participant name (the batches' only reader).
 inline constexpr const char* kRecorderParticipant = "recorder";
 
+// A data topic's samples, several steps per message (SampleBatch messages), when its writer
+// knows them ahead of its readers (ProcessLayout::delivered_in_blocks).
+inline std::string block_topic(std::string_view topic) {
+  return std::string(topic) + "/blocks";
+}
+
 // The lockstep control topics: the clock's grants, and one status topic per participant (with
 // DDS-Security, permissions let only participant NAME publish maglev/control/status/NAME, so a
 // status names who sent it).

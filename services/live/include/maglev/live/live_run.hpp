@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct LiveRunOptions {
   std::vector<recording::TopicInfo> topics;  // its data topics, with types and producers
   // A producer in a group: its group, whose batches carry its samples (process_layout.hpp).
   std::map<std::string, std::string> producer_process;
+  // The data topics the run sends in blocks (ProcessLayout::delivered_in_blocks): read on
+  // their block topics when reading topic by topic.
+  std::set<std::string> block_topics;
   std::int64_t total_steps = 0;
   std::int64_t base_step_ns = 0;
   Feed feed = Feed::kAuto;

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,11 @@ class ProcessLayout {
   // readers. A sample of another step reaches the digest and the batches, not DDS.
   std::uint32_t delivery_stride(const std::string& topic, const std::string& process,
                                 std::uint32_t writer_period) const;
+  // Whether `topic` travels several steps per message (SampleBatch messages on
+  // topics::block_topic) instead of one sample each: it may (scenario::may_travel_in_blocks),
+  // a process other than its writer's reads it, and its writer knows more of its samples at
+  // once (its lookahead) than it sends one at a time (its period, the delivery stride).
+  bool delivered_in_blocks(const std::string& topic) const;
   // The process that writes `topic`.
   std::string writer_of(const std::string& topic) const;
   // The group a process is, or nullptr.
@@ -67,6 +73,8 @@ class ProcessLayout {
   std::map<std::string, std::string> producer_of_topic_;
   std::map<std::string, std::vector<std::string>> consumers_of_topic_;
   std::map<std::string, std::uint32_t> period_of_;
+  std::map<std::string, std::uint64_t> lookahead_of_;  // in base steps
+  std::set<std::string> may_block_;                    // scenario::may_travel_in_blocks
 };
 
 }  // namespace maglev::participant

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct GroupMember {
   std::vector<std::vector<std::string>> outside_readers;
   // Per output port, as HostOptions::delivery_strides.
   std::vector<std::uint32_t> delivery_strides;
+  // Per output port, as HostOptions::block_outputs.
+  std::vector<bool> block_outputs;
 };
 
 struct GroupHostOptions {
@@ -34,6 +37,8 @@ struct GroupHostOptions {
   std::vector<GroupMember> members;  // in feedthrough order
   // Every topic a member reads that no member writes, with the process that writes it.
   std::map<std::string, std::string> outside_producers;
+  // Those of them that travel in blocks (HostOptions::block_inputs).
+  std::set<std::string> block_inputs;
   std::uint32_t window_steps = 64;
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;

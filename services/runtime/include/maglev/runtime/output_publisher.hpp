@@ -47,6 +47,10 @@ class OutputPublisher {
     return publish(output, ctx.step, ctx.time_ns, ctx.period_ns, value);
   }
 
+  // The CDR bytes of output `output`'s latest sample (as the recording gets them).
+  std::span<const std::uint8_t> bytes(std::size_t output) const {
+    return outputs_.at(output).bytes;
+  }
   std::size_t size() const { return outputs_.size(); }
   const std::string& topic(std::size_t output) const { return outputs_.at(output).topic; }
   const SignalCodec& codec(std::size_t output) const { return *outputs_.at(output).codec; }

@@ -21,6 +21,9 @@ using NamedWriter = std::pair<std::string, eprosima::fastdds::dds::DataWriter*>;
 
 // In output order.
 std::vector<NamedWriter> create_output_writers(DdsContext& dds, const OutputPublisher& outputs);
+// Output `output`'s alone.
+NamedWriter create_output_writer(DdsContext& dds, const OutputPublisher& outputs,
+                                 std::size_t output);
 
 // Whether output `output`'s sample of `step` goes on DDS, given the per-output strides
 // (HostOptions::delivery_strides: missing or 1, every step).

@@ -33,6 +33,11 @@ struct HostOptions {
   // its readers read (ProcessLayout::delivery_stride). Missing or 1: every sample. Each sample
   // is digested and batched whatever its stride.
   std::vector<std::uint32_t> delivery_strides;
+  // Per output and input port, whether its topic travels in blocks, several steps per message
+  // on its block topic (ProcessLayout::delivered_in_blocks; missing: no). A host sends its
+  // blocks each time its engine stops, so a sample waits only for the steps computed with it.
+  std::vector<bool> block_outputs;
+  std::vector<bool> block_inputs;
   std::uint32_t window_steps = 64;  // the clock's window; progress is reported twice per window
   double ready_timeout_s = 30.0;
   double stall_timeout_s = 10.0;

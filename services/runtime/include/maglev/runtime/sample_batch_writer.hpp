@@ -24,17 +24,27 @@ class DdsContext;
 // recorder and the live server.
 eprosima::fastdds::dds::Topic* sample_batch_topic(DdsContext& dds);
 
+// The topic on which a topic's samples travel several steps per message, as SampleBatch
+// messages (ProcessLayout::delivered_in_blocks): "bogie/coil_current/blocks".
+std::string block_topic_name(const std::string& topic);
+eprosima::fastdds::dds::Topic* block_topic(DdsContext& dds, const std::string& topic);
+
 class SampleBatchWriter final : public RecordedSampleSink {
  public:
   // `recorder_reads`: the recorder records the batches, so the run waits for it to match.
   SampleBatchWriter(DdsContext& dds, const std::string& participant, std::uint32_t run_id,
                     bool recorder_reads);
+  // On another topic (a block topic): for its readers, whom the caller's matching waits for.
+  SampleBatchWriter(DdsContext& dds, eprosima::fastdds::dds::Topic* topic,
+                    const std::string& participant, std::uint32_t run_id);
 
   void add(const std::string& topic, std::uint64_t step, std::int64_t sim_time_ns,
            std::span<const std::uint8_t> cdr) override;
   // Sends the samples added since the last flush as complete through `step`, even none (the
   // recorder learns how far the participant got), and starts the next batch.
   void flush(std::int64_t through_step);
+  bool empty() const { return batch_.samples().empty(); }
+  eprosima::fastdds::dds::DataWriter* data_writer() const { return writer_; }
 
   // The writer the recorder must have matched before the run starts (describe_unmatched);
   // nullptr when only a live viewer reads the batches, which nobody waits for.

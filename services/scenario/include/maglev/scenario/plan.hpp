@@ -73,6 +73,17 @@ ScenarioPlan with_batch_fed_observers(ScenarioPlan plan);
 // sample batches whether or not the run is recorded.
 bool feeds_batch_fed_observer(const ScenarioPlan& plan, std::string_view participant);
 
+// How many base steps of its inputs a participant knows at once: the shortest period among
+// the writers of its inputs (an amplifier at 0.1 ms under a 1 ms command knows ten steps'
+// command at once); unbounded without inputs (a replay).
+std::uint64_t lookahead_steps(const ScenarioPlan& plan, const ParticipantPlan& participant);
+
+// Whether `topic` may travel in blocks, several steps per message on topics::block_topic
+// (participant/process_layout.hpp decides per run): its writer knows more than one of its
+// samples at once, and neither it nor any reader is a rig bridge, an observer (as the
+// writer) or the recorder.
+bool may_travel_in_blocks(const ScenarioPlan& plan, const std::string& topic);
+
 // Direct-feedthrough graph: an edge p -> c when c reads, with Feedthrough::kDirect, a topic p
 // publishes. Returns the participant indices of one cycle in edge order (the first repeated
 // only implicitly), or an empty vector when the graph is acyclic.
