@@ -112,9 +112,10 @@ TEST(Live, FoxgloveClientSeesTheRunsSamplesAsRecorded) {
 TEST(Live, PageDrawsTheRunAndAKilledBrowserDisturbsNothing) {
   ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "scripts/setup installs Debian's chromium";
   TempDir dir;
-  // Long enough for the browser to draw a good part of it before it is killed.
+  // Long enough for the browser to draw a good part of it before it is killed (at 3.7 x real
+  // time, 20 s of it take about 5 s).
   const auto scenario =
-      dir.write("bogie_damped.pbtxt", scenario_variant(kScenario, {{"duration_s", "6.0"}}));
+      dir.write("bogie_damped.pbtxt", scenario_variant(kScenario, {{"duration_s", "20.0"}}));
   const auto artifacts = bin_dir().parent_path() / "artifacts";
   fs::create_directories(artifacts);
   const auto screenshot = artifacts / "live_page.png";
