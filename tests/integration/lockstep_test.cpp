@@ -268,20 +268,26 @@ TEST(Lockstep, AParticipantThatDiesIsNamed) {
   EXPECT_TRUE(find_processes({std::to_string(domain), "--qos"}).empty()) << "processes left behind";
 }
 
+// DIR/bin: the build's programs, linked, but for `program`, which the caller writes (a
+// wrapper). maglev-run finds the others beside its own resolved path: it is a copy, not a link.
+std::filesystem::path bin_with_a_wrapper_slot(const TempDir& dir, const std::string& program) {
+  const auto bin = dir.path("bin");
+  std::filesystem::create_directory(bin);
+  for (const auto& entry : std::filesystem::directory_iterator(bin_dir()))
+    std::filesystem::create_symlink(entry.path(), bin / entry.path().filename());
+  std::filesystem::remove(bin / "maglev-run");
+  std::filesystem::copy_file(bin_dir() / "maglev-run", bin / "maglev-run");
+  std::filesystem::remove(bin / program);
+  return bin;
+}
+
 // A process that hangs in its teardown after a run that ended well (seen once in CI: a run
 // complete, then maglev-run waiting for ever) is named with its threads and killed, and the
 // run, whose results are all in, succeeds. The stand-in: maglev-sensors behind a wrapper that
 // runs it and then waits, deaf to SIGTERM, in a bin directory of its own.
 TEST(Lockstep, AProcessThatHangsAfterTheRunIsNamedAndKilled) {
   TempDir dir;
-  const auto bin = dir.path("bin");
-  std::filesystem::create_directory(bin);
-  for (const auto& entry : std::filesystem::directory_iterator(bin_dir()))
-    std::filesystem::create_symlink(entry.path(), bin / entry.path().filename());
-  // maglev-run finds the others beside its own (resolved) path: a copy, not a link.
-  std::filesystem::remove(bin / "maglev-run");
-  std::filesystem::copy_file(bin_dir() / "maglev-run", bin / "maglev-run");
-  std::filesystem::remove(bin / "maglev-sensors");
+  const auto bin = bin_with_a_wrapper_slot(dir, "maglev-sensors");
   const auto wrapper = dir.write("bin/maglev-sensors",
                                  "#!/usr/bin/env python3\n"
                                  "import os, signal, subprocess, sys, time\n"
@@ -321,13 +327,7 @@ TEST(Lockstep, AProcessThatHangsAfterTheRunIsNamedAndKilled) {
 // stops it the moment it opens it, and counts its threads: Fast DDS's are still there.
 TEST(Lockstep, TheClocksResultIsWrittenBeforeItsDdsTeardown) {
   TempDir dir;
-  const auto bin = dir.path("bin");
-  std::filesystem::create_directory(bin);
-  for (const auto& entry : std::filesystem::directory_iterator(bin_dir()))
-    std::filesystem::create_symlink(entry.path(), bin / entry.path().filename());
-  std::filesystem::remove(bin / "maglev-run");
-  std::filesystem::copy_file(bin_dir() / "maglev-run", bin / "maglev-run");
-  std::filesystem::remove(bin / "maglev-clock");
+  const auto bin = bin_with_a_wrapper_slot(dir, "maglev-clock");
   const auto threads_file = dir.path("clock_threads");
   const auto wrapper =
       dir.write("bin/maglev-clock",

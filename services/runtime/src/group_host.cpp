@@ -118,58 +118,38 @@ class GroupHost::Impl final : public LockstepTask {
     std::vector<std::vector<Route>> routes;       // per output: the members' inputs it feeds
   };
 
-  // A topic read from another process, fanned out to every member input it feeds.
+  // A topic read from another process, fanned out to every member input it feeds: one sample
+  // per message, or blocks of them (HostOptions::block_inputs).
   class InputListener final : public DataReaderListener {
    public:
     InputListener(Impl& host, std::string topic, const SignalCodec& codec,
-                  std::vector<Route> routes)
+                  std::vector<Route> routes, bool in_blocks)
         : host_(host),
           topic_(std::move(topic)),
           codec_(codec),
           routes_(std::move(routes)),
+          in_blocks_(in_blocks),
           sample_(codec.make_sample()) {}
     void on_data_available(DataReader* reader) override {
       // An exception must not leave a DDS thread (std::terminate): it fails the group.
       try {
+        if (in_blocks_) {
+          SampleInfo info;
+          while (reader->take_next_sample(&block_, &info) == ReturnCode_t::RETCODE_OK)
+            if (info.valid_data) host_.on_block(*this, block_);
+          return;
+        }
         take_decoded(reader, sample_.get(), codec_, [&](const Stamp& stamp, Signal value) {
           host_.on_input(*this, stamp, value);
         });
       } catch (const std::exception& error) {
-        host_.session_->fail("input '" + topic_ + "': " + error.what());
+        host_.session_->fail("input '" + topic_ + "'" + (in_blocks_ ? " (in blocks)" : "") + ": " +
+                             error.what());
       }
     }
     const std::string& topic() const { return topic_; }
     const std::vector<Route>& routes() const { return routes_; }
-
-   private:
-    Impl& host_;
-    std::string topic_;
-    const SignalCodec& codec_;
-    std::vector<Route> routes_;
-    std::shared_ptr<void> sample_;  // one buffer per reader: readers' callbacks run concurrently
-  };
-
-  // An outside topic that travels in blocks: each sample of a block to every input it feeds.
-  class BlockListener final : public DataReaderListener {
-   public:
-    BlockListener(Impl& host, std::string topic, const SignalCodec& codec,
-                  std::vector<Route> routes)
-        : host_(host),
-          topic_(std::move(topic)),
-          codec_(codec),
-          routes_(std::move(routes)),
-          sample_(codec.make_sample()) {}
-    void on_data_available(DataReader* reader) override {
-      try {
-        SampleInfo info;
-        while (reader->take_next_sample(&block_, &info) == ReturnCode_t::RETCODE_OK)
-          if (info.valid_data) host_.on_block(*this, block_);
-      } catch (const std::exception& error) {
-        host_.session_->fail("input '" + topic_ + "' (in blocks): " + error.what());
-      }
-    }
-    const std::string& topic() const { return topic_; }
-    const std::vector<Route>& routes() const { return routes_; }
+    // A block's sample, decoded into this reader's buffer.
     Signal decode(const control::RecordedSample& recorded, Stamp& stamp) {
       codec_.deserialize(recorded.cdr().data(), recorded.cdr().size(), sample_.get());
       Signal value;
@@ -182,37 +162,35 @@ class GroupHost::Impl final : public LockstepTask {
     std::string topic_;
     const SignalCodec& codec_;
     std::vector<Route> routes_;
-    std::shared_ptr<void> sample_;
+    bool in_blocks_;
+    std::shared_ptr<void> sample_;  // one buffer per reader: readers' callbacks run concurrently
     control::SampleBatch block_;
   };
 
-  void on_block(BlockListener& listener, const control::SampleBatch& block) {
+  void on_block(InputListener& listener, const control::SampleBatch& block) {
     session_->update([&] {
       for (const control::RecordedSample& recorded : block.samples()) {
         if (recorded.topic() != listener.topic()) continue;
         Stamp stamp;
         const Signal value = listener.decode(recorded, stamp);
-        if (stamp.run_id != options_.dds.run_id)
-          throw ProtocolError("input '" + listener.topic() + "' carries run id " +
-                              std::to_string(stamp.run_id) + ", expected " +
-                              std::to_string(options_.dds.run_id));
-        for (const Route& route : listener.routes())
-          members_[route.member]->engine->push_input(route.input, stamp.step, value);
+        route(listener, stamp, value);
       }
       run_members();
     });
   }
-
   void on_input(const InputListener& listener, const Stamp& stamp, const Signal& value) {
     session_->update([&] {
-      if (stamp.run_id != options_.dds.run_id)
-        throw ProtocolError("input '" + listener.topic() + "' carries run id " +
-                            std::to_string(stamp.run_id) + ", expected " +
-                            std::to_string(options_.dds.run_id));
-      for (const Route& route : listener.routes())
-        members_[route.member]->engine->push_input(route.input, stamp.step, value);
+      route(listener, stamp, value);
       run_members();
     });
+  }
+  void route(const InputListener& listener, const Stamp& stamp, const Signal& value) {
+    if (stamp.run_id != options_.dds.run_id)
+      throw ProtocolError("input '" + listener.topic() + "' carries run id " +
+                          std::to_string(stamp.run_id) + ", expected " +
+                          std::to_string(options_.dds.run_id));
+    for (const Route& r : listener.routes())
+      members_[r.member]->engine->push_input(r.input, stamp.step, value);
   }
   // In feedthrough order, until no member can go on: a member's samples reach the members
   // after it within the pass, and those before it in the next.
@@ -243,7 +221,6 @@ class GroupHost::Impl final : public LockstepTask {
   GroupHostOptions options_;
   std::vector<std::unique_ptr<Member>> members_;
   std::vector<std::unique_ptr<InputListener>> listeners_;
-  std::vector<std::unique_ptr<BlockListener>> block_listeners_;
   std::vector<std::unique_ptr<SampleBatchWriter>> blocks_;
   std::vector<NamedWriter> writers_;  // every output another process reads
   std::vector<std::vector<std::string>> expected_readers_;
@@ -318,19 +295,13 @@ GroupHost::Impl::Impl(GroupHostOptions options) : options_(std::move(options)) {
     const Route& first = routes.front();
     const SignalCodec& codec =
         codec_for(members_[first.member]->component->inputs()[first.input].signal_type);
-    if (options_.block_inputs.count(topic) > 0) {
-      block_listeners_.push_back(std::make_unique<BlockListener>(*this, topic, codec, routes));
-      readers_.emplace_back(
-          block_topic_name(topic),
-          dds_->create_reader(block_topic(*dds_, topic), kDataReaderProfile,
-                              block_listeners_.back().get(), StatusMask::data_available()));
-    } else {
-      listeners_.push_back(std::make_unique<InputListener>(*this, topic, codec, routes));
-      readers_.emplace_back(
-          topic,
-          dds_->create_reader(dds_->topic(topic, codec.make_type_support()), kDataReaderProfile,
-                              listeners_.back().get(), StatusMask::data_available()));
-    }
+    const bool in_blocks = options_.block_inputs.count(topic) > 0;
+    listeners_.push_back(std::make_unique<InputListener>(*this, topic, codec, routes, in_blocks));
+    readers_.emplace_back(
+        in_blocks ? block_topic_name(topic) : topic,
+        dds_->create_reader(
+            in_blocks ? block_topic(*dds_, topic) : dds_->topic(topic, codec.make_type_support()),
+            kDataReaderProfile, listeners_.back().get(), StatusMask::data_available()));
     expected_writers_.push_back(outside->second);
   }
 
