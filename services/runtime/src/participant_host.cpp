@@ -138,7 +138,8 @@ class ParticipantHost::Impl final : public LockstepTask {
     std::shared_ptr<void> sample_;  // one buffer per reader: readers' callbacks run concurrently
   };
 
-  // Beside a real-time run, every input from its writers' sample batches (HostOptions).
+  // Sample batches: beside a real-time run every input's (HostOptions::inputs_from_batches),
+  // or one input's blocks (HostOptions::block_inputs). One per reader: its own buffer.
   class BatchListener final : public DataReaderListener {
    public:
     explicit BatchListener(Impl& host) : host_(host) {}
@@ -171,7 +172,7 @@ class ParticipantHost::Impl final : public LockstepTask {
   void on_batch(const control::SampleBatch& batch) {
     const std::string& writer = batch.participant();
     if (std::find(reader_writers_.begin(), reader_writers_.end(), writer) == reader_writers_.end())
-      return;  // nothing of ours: the recorder's, a controller's, this participant's own
+      return;  // nothing of ours: a controller's batches, this participant's own
     session_->update([&] {
       const auto& inputs = component_.inputs();
       for (const control::RecordedSample& recorded : batch.samples()) {
