@@ -12,6 +12,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -865,8 +866,17 @@ TEST(Rig, AnIdentificationRunOnTheEmulatorGivesTheCoilsInductanceAndRadiusFactor
   EXPECT_LT(fit["rms_after_t"].get<double>(), fit["rms_before_t"].get<double>());
   std::ifstream in(fitted);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("solenoid_radius_factor: 1.0"), std::string::npos) << text;
-  EXPECT_NE(text.find("inductance_h: 0.007"), std::string::npos) << text;
+  // The fitted values, as fitted, in the shadow's fields. (Not a fixed prefix: how close a
+  // fit comes is its standard error's business, checked above; CI's runs gave L 6.95-8.02 mH
+  // with errors to match.)
+  const auto written = [&](const std::string& field) {
+    const auto at = text.find(field + ": ");
+    EXPECT_NE(at, std::string::npos) << field << "\n" << text;
+    return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + field.size() + 2));
+  };
+  EXPECT_DOUBLE_EQ(written("solenoid_radius_factor"),
+                   fit["parameters"]["radius_factor"]["value"].get<double>());
+  EXPECT_DOUBLE_EQ(written("inductance_h"), fit["parameters"]["coil_l"]["value"].get<double>());
 }
 
 // Offsets apart from J (README "Model against rig"): against an emulator whose every sensor
