@@ -18,6 +18,7 @@
 #include "maglev/runtime/raw_cdr_type.hpp"
 #include "maglev/runtime/run_monitor.hpp"
 #include "maglev/runtime/sample_batch_writer.hpp"
+#include "maglev/runtime/take_decoded.hpp"
 #include "maglev/security/access_policy.hpp"
 #include "maglev_commonPubSubTypes.h"
 
@@ -185,11 +186,10 @@ class LiveRun::Impl {
     BlockListener(Impl& owner, std::string topic, std::uint32_t channel)
         : owner_(owner), topic_(std::move(topic)), channel_(channel) {}
     void on_data_available(DataReader* reader) override {
-      SampleInfo info;
-      while (reader->take_next_sample(&block_, &info) == ReturnCode_t::RETCODE_OK)
-        if (info.valid_data)
-          for (const auto& sample : block_.samples())
-            if (sample.topic() == topic_) owner_.on_sample(topic_, channel_, sample.cdr());
+      runtime::take_batches(reader, block_, [&](const control::SampleBatch& block) {
+        for (const auto& sample : block.samples())
+          if (sample.topic() == topic_) owner_.on_sample(topic_, channel_, sample.cdr());
+      });
     }
 
    private:

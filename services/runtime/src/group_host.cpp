@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <nlohmann/json.hpp>
 
 #include "maglev/core/digest.hpp"
@@ -21,7 +20,6 @@
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
@@ -134,9 +132,8 @@ class GroupHost::Impl final : public LockstepTask {
       // An exception must not leave a DDS thread (std::terminate): it fails the group.
       try {
         if (in_blocks_) {
-          SampleInfo info;
-          while (reader->take_next_sample(&block_, &info) == ReturnCode_t::RETCODE_OK)
-            if (info.valid_data) host_.on_block(*this, block_);
+          take_batches(reader, block_,
+                       [&](const control::SampleBatch& block) { host_.on_block(*this, block); });
           return;
         }
         take_decoded(reader, sample_.get(), codec_, [&](const Stamp& stamp, Signal value) {
@@ -151,9 +148,8 @@ class GroupHost::Impl final : public LockstepTask {
     const std::vector<Route>& routes() const { return routes_; }
     // A block's sample, decoded into this reader's buffer.
     Signal decode(const control::RecordedSample& recorded, Stamp& stamp) {
-      codec_.deserialize(recorded.cdr().data(), recorded.cdr().size(), sample_.get());
       Signal value;
-      stamp = codec_.decode(sample_.get(), value);
+      stamp = decode_recorded(codec_, recorded, sample_.get(), value);
       return value;
     }
 
@@ -272,7 +268,7 @@ GroupHost::Impl::Impl(GroupHostOptions options) : options_(std::move(options)) {
           blocks_.push_back(std::make_unique<SampleBatchWriter>(
               *dds_, block_topic(*dds_, outputs[i].topic), options_.name, options_.dds.run_id));
           block = blocks_.back().get();
-          writers_.emplace_back(block_topic_name(outputs[i].topic), block->data_writer());
+          writers_.emplace_back(topics::block_topic(outputs[i].topic), block->data_writer());
         } else {
           writers_.push_back(create_output_writer(*dds_, *member->publisher, i));
         }
@@ -298,7 +294,7 @@ GroupHost::Impl::Impl(GroupHostOptions options) : options_(std::move(options)) {
     const bool in_blocks = options_.block_inputs.count(topic) > 0;
     listeners_.push_back(std::make_unique<InputListener>(*this, topic, codec, routes, in_blocks));
     readers_.emplace_back(
-        in_blocks ? block_topic_name(topic) : topic,
+        in_blocks ? topics::block_topic(topic) : topic,
         dds_->create_reader(
             in_blocks ? block_topic(*dds_, topic) : dds_->topic(topic, codec.make_type_support()),
             kDataReaderProfile, listeners_.back().get(), StatusMask::data_available()));

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
 
 #include "maglev/core/digest.hpp"
@@ -23,7 +22,6 @@
 namespace maglev::runtime {
 
 using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::types::ReturnCode_t;
 
 std::string describe_unmatched(const DdsContext& dds,
                                const std::vector<std::pair<std::string, DataWriter*>>& writers,
@@ -145,9 +143,7 @@ class ParticipantHost::Impl final : public LockstepTask {
     explicit BatchListener(Impl& host) : host_(host) {}
     void on_data_available(DataReader* reader) override {
       try {
-        SampleInfo info;
-        while (reader->take_next_sample(&batch_, &info) == ReturnCode_t::RETCODE_OK)
-          if (info.valid_data) host_.on_batch(batch_);
+        take_batches(reader, batch_, [&](const control::SampleBatch& b) { host_.on_batch(b); });
       } catch (const std::exception& error) {
         host_.session_->fail(std::string("sample batches: ") + error.what());
       }
@@ -180,10 +176,9 @@ class ParticipantHost::Impl final : public LockstepTask {
         if (input == batch_input_of_.end()) continue;
         const std::size_t j = input->second;
         if (options_.expected_writers[j] != writer) continue;
-        const SignalCodec& codec = codec_for(inputs[j].signal_type);
-        codec.deserialize(recorded.cdr().data(), recorded.cdr().size(), batch_samples_[j].get());
         Signal value;
-        const Stamp stamp = codec.decode(batch_samples_[j].get(), value);
+        const Stamp stamp =
+            decode_recorded(*input_codecs_[j], recorded, batch_samples_[j].get(), value);
         if (stamp.run_id != options_.dds.run_id)
           throw ProtocolError("input '" + inputs[j].topic + "' (in " + writer +
                               "'s sample batch) carries run id " + std::to_string(stamp.run_id) +
@@ -218,6 +213,7 @@ class ParticipantHost::Impl final : public LockstepTask {
   std::vector<std::unique_ptr<SampleBatchWriter>> blocks_;  // per output: its block writer, or none
   std::map<std::string, std::size_t> batch_input_of_;       // input topic -> port
   std::vector<std::shared_ptr<void>> batch_samples_;        // per port, a decoding buffer
+  std::vector<const SignalCodec*> input_codecs_;            // per port
   std::vector<std::string> reader_writers_;                 // per reader, the writer it expects
   std::vector<NamedWriter> writers_;
   std::vector<std::pair<std::string, DataReader*>> readers_;
@@ -242,15 +238,17 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
       const std::string& topic = publisher_.topic(i);
       blocks_.push_back(std::make_unique<SampleBatchWriter>(*dds_, block_topic(*dds_, topic),
                                                             options_.name, options_.dds.run_id));
-      writers_.emplace_back(block_topic_name(topic), blocks_.back()->data_writer());
+      writers_.emplace_back(topics::block_topic(topic), blocks_.back()->data_writer());
     } else {
       blocks_.emplace_back();
       writers_.push_back(create_output_writer(*dds_, publisher_, i));
     }
   }
   const auto& inputs = component_.inputs();
-  for (const auto& input : inputs)
-    batch_samples_.push_back(codec_for(input.signal_type).make_sample());
+  for (const auto& input : inputs) {
+    input_codecs_.push_back(&codec_for(input.signal_type));
+    batch_samples_.push_back(input_codecs_.back()->make_sample());
+  }
   if (options_.inputs_from_batches && !inputs.empty()) {
     // One reader of every batch; it expects each writer of an input (their batch writers).
     batch_listeners_.push_back(std::make_unique<BatchListener>(*this));
@@ -269,13 +267,13 @@ ParticipantHost::Impl::Impl(Component& component, HostOptions options)
   } else {
     reader_writers_ = options_.expected_writers;
     for (std::size_t j = 0; j < inputs.size(); ++j) {
-      const SignalCodec& codec = codec_for(inputs[j].signal_type);
+      const SignalCodec& codec = *input_codecs_[j];
       if (blocked(options_.block_inputs, j)) {
         // Its writer's blocks: a reader of their own, each sample to this port (on_batch).
         batch_input_of_.emplace(inputs[j].topic, j);
         batch_listeners_.push_back(std::make_unique<BatchListener>(*this));
         readers_.emplace_back(
-            block_topic_name(inputs[j].topic),
+            topics::block_topic(inputs[j].topic),
             dds_->create_reader(block_topic(*dds_, inputs[j].topic), kDataReaderProfile,
                                 batch_listeners_.back().get(), StatusMask::data_available()));
         continue;

@@ -15,12 +15,8 @@ Topic* sample_batch_topic(DdsContext& dds) {
                    TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release()));
 }
 
-std::string block_topic_name(const std::string& topic) {
-  return topics::block_topic(topic);
-}
-
 Topic* block_topic(DdsContext& dds, const std::string& topic) {
-  return dds.topic(block_topic_name(topic),
+  return dds.topic(topics::block_topic(topic),
                    TypeSupport(std::make_unique<control::SampleBatchPubSubType>().release()));
 }
 

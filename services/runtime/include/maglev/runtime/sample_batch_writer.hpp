@@ -24,9 +24,8 @@ class DdsContext;
 // recorder and the live server.
 eprosima::fastdds::dds::Topic* sample_batch_topic(DdsContext& dds);
 
-// The topic on which a topic's samples travel several steps per message, as SampleBatch
-// messages (ProcessLayout::delivered_in_blocks): "bogie/coil_current/blocks".
-std::string block_topic_name(const std::string& topic);
+// topics::block_topic(topic) in `dds`: a topic's samples several steps per message, as
+// SampleBatch messages (ProcessLayout::delivered_in_blocks).
 eprosima::fastdds::dds::Topic* block_topic(DdsContext& dds, const std::string& topic);
 
 class SampleBatchWriter final : public RecordedSampleSink {
